@@ -1,0 +1,6 @@
+add_subdirectory(base)
+add_subdirectory(geometry)
+add_subdirectory(mesh)
+add_subdirectory(io)
+add_subdirectory(synthetic)
+add_subdirectory(reconstruction)
