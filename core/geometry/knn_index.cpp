@@ -1,0 +1,148 @@
+#include "geometry/knn_index.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nanoflann.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+namespace lithoscan {
+namespace {
+
+// nanoflann's dataset adaptor over a contiguous array of points.
+struct PointArray {
+    std::vector<Eigen::Vector3f> pts;
+    std::size_t kdtree_get_point_count() const { return pts.size(); }
+    float kdtree_get_pt(std::size_t i, std::size_t dim) const { return pts[i][static_cast<Eigen::Index>(dim)]; }
+    template <class Box>
+    bool kdtree_get_bbox(Box&) const { return false; }
+};
+
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointArray>, PointArray, 3,
+                                                 std::uint32_t>;
+
+// Leaf size 10 balances build time against query time for the k of 10-30 that the stages use.
+constexpr std::size_t kLeafSize = 10;
+
+}  // namespace
+
+struct KnnIndex::Impl {
+    PointArray data;
+    Tree tree;
+    explicit Impl(std::vector<Eigen::Vector3f> pts)
+        : data{std::move(pts)}, tree(3, data, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {
+        tree.buildIndex();
+    }
+};
+
+namespace {
+std::vector<Eigen::Vector3f> positionsOf(const PointCloud& c) {
+    std::vector<Eigen::Vector3f> pts(c.size());
+    for (std::size_t i = 0; i < c.size(); ++i) pts[i] = c.position(i);
+    return pts;
+}
+}  // namespace
+
+KnnIndex::KnnIndex(const PointCloud& cloud) : impl_(std::make_unique<Impl>(positionsOf(cloud))) {}
+KnnIndex::KnnIndex(std::span<const Eigen::Vector3f> points)
+    : impl_(std::make_unique<Impl>(std::vector<Eigen::Vector3f>(points.begin(), points.end()))) {}
+KnnIndex::~KnnIndex() = default;
+KnnIndex::KnnIndex(KnnIndex&&) noexcept = default;
+KnnIndex& KnnIndex::operator=(KnnIndex&&) noexcept = default;
+
+std::size_t KnnIndex::size() const noexcept { return impl_->data.pts.size(); }
+const Eigen::Vector3f& KnnIndex::point(std::size_t i) const noexcept { return impl_->data.pts[i]; }
+
+std::size_t KnnIndex::knn(const Eigen::Vector3f& q, std::size_t k, std::vector<Neighbor>& out) const {
+    k = std::min(k, size());
+    out.resize(k);
+    if (k == 0) return 0;
+    std::uint32_t idx[64];
+    float d2[64];
+    std::vector<std::uint32_t> bigIdx;
+    std::vector<float> bigD2;
+    std::uint32_t* ip = idx;
+    float* dp = d2;
+    if (k > 64) {
+        bigIdx.resize(k);
+        bigD2.resize(k);
+        ip = bigIdx.data();
+        dp = bigD2.data();
+    }
+    const std::size_t found = impl_->tree.knnSearch(q.data(), k, ip, dp);
+    out.resize(found);
+    for (std::size_t j = 0; j < found; ++j) out[j] = {ip[j], dp[j]};
+    return found;
+}
+
+std::size_t KnnIndex::radius(const Eigen::Vector3f& q, float r, std::vector<Neighbor>& out) const {
+    std::vector<std::pair<std::uint32_t, float>> hits;
+    nanoflann::SearchParams params;
+    params.sorted = true;
+    impl_->tree.radiusSearch(q.data(), r * r, hits, params);
+    out.resize(hits.size());
+    for (std::size_t j = 0; j < hits.size(); ++j) out[j] = {hits[j].first, hits[j].second};
+    return out.size();
+}
+
+Neighbor KnnIndex::nearest(const Eigen::Vector3f& q) const {
+    if (size() == 0) return {UINT32_MAX, std::numeric_limits<float>::infinity()};
+    std::uint32_t i = 0;
+    float d2 = 0;
+    impl_->tree.knnSearch(q.data(), 1, &i, &d2);
+    return {i, d2};
+}
+
+float KnnIndex::nearestDistance(const Eigen::Vector3f& q) const { return std::sqrt(nearest(q).squaredDistance); }
+
+NeighborTable KnnIndex::allNeighbors(std::size_t k, const Progress& progress) const {
+    NeighborTable table;
+    const std::size_t n = size();
+    if (n < 2) return table;
+    k = std::min(k, n - 1);
+    table.k = k;
+    table.index.resize(n * k);
+    table.squaredDistance.resize(n * k);
+    const std::size_t chunk = 16384;
+    for (std::size_t begin = 0; begin < n; begin += chunk * 8) {
+        progress.throwIfCancelled();
+        const std::size_t end = std::min(n, begin + chunk * 8);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, 1024), [&](const auto& range) {
+            std::vector<std::uint32_t> idx(k + 1);
+            std::vector<float> d2(k + 1);
+            for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                const std::size_t found = impl_->tree.knnSearch(impl_->data.pts[i].data(), k + 1, idx.data(), d2.data());
+                // The point itself is usually first, but duplicates may come before it: drop i
+                // wherever it stands, otherwise drop the farthest.
+                std::size_t out = i * k, taken = 0;
+                bool skipped = false;
+                for (std::size_t j = 0; j < found && taken < k; ++j) {
+                    if (!skipped && idx[j] == i) { skipped = true; continue; }
+                    table.index[out + taken] = idx[j];
+                    table.squaredDistance[out + taken] = d2[j];
+                    ++taken;
+                }
+            }
+        });
+        progress.report(static_cast<double>(end) / static_cast<double>(n), "neighbours");
+    }
+    return table;
+}
+
+double meanSpacing(const NeighborTable& table) {
+    const std::size_t n = table.pointCount();
+    if (n == 0) return 0.0;
+    // Deterministic reduction: the same sum whatever the thread count (DESIGN.md section 3).
+    const double sum = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<std::size_t>(0, n, 4096), 0.0,
+        [&](const auto& r, double acc) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) acc += std::sqrt(table.squaredDistance[i * table.k]);
+            return acc;
+        },
+        std::plus<double>());
+    return sum / static_cast<double>(n);
+}
+
+}  // namespace lithoscan

@@ -1,0 +1,75 @@
+// KnnIndex: nearest-neighbour queries over a point cloud, with nanoflann's k-d tree behind a
+// small interface (public headers of core never expose nanoflann, DESIGN.md section 2).
+// Step (1) of Gopi's method (seed paper section II) and the basis of normals, merging and
+// grouping. Distances in and out are in millimetres (not squared) unless a name says squared.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "base/progress.h"
+#include "geometry/point_cloud.h"
+
+namespace lithoscan {
+
+// k neighbours of every point of a cloud, flattened: neighbours of point i are
+// index[i*k .. i*k+k), nearest first; squaredDistance likewise.
+struct NeighborTable {
+    std::size_t k = 0;
+    std::vector<std::uint32_t> index;
+    std::vector<float> squaredDistance;
+
+    std::size_t pointCount() const noexcept { return k ? index.size() / k : 0; }
+    std::span<const std::uint32_t> neighbors(std::size_t i) const noexcept { return {index.data() + i * k, k}; }
+    std::span<const float> squaredDistances(std::size_t i) const noexcept {
+        return {squaredDistance.data() + i * k, k};
+    }
+};
+
+struct Neighbor {
+    std::uint32_t index;
+    float squaredDistance;
+};
+
+class KnnIndex {
+public:
+    // Copies the positions (12 bytes a point) so the index does not depend on the cloud's life.
+    explicit KnnIndex(const PointCloud& cloud);
+    explicit KnnIndex(std::span<const Eigen::Vector3f> points);
+    ~KnnIndex();
+    KnnIndex(KnnIndex&&) noexcept;
+    KnnIndex& operator=(KnnIndex&&) noexcept;
+    KnnIndex(const KnnIndex&) = delete;
+    KnnIndex& operator=(const KnnIndex&) = delete;
+
+    std::size_t size() const noexcept;
+    const Eigen::Vector3f& point(std::size_t i) const noexcept;
+
+    // Up to k nearest points to q, nearest first. Returns how many were found (< k only when
+    // the cloud is smaller than k).
+    std::size_t knn(const Eigen::Vector3f& q, std::size_t k, std::vector<Neighbor>& out) const;
+    // All points within `radius` of q, nearest first.
+    std::size_t radius(const Eigen::Vector3f& q, float radius, std::vector<Neighbor>& out) const;
+    // Index of and distance to the nearest point; the index is UINT32_MAX for an empty index.
+    Neighbor nearest(const Eigen::Vector3f& q) const;
+    float nearestDistance(const Eigen::Vector3f& q) const;
+
+    // k neighbours of every indexed point, in parallel; the point itself is left out, so each
+    // row holds its k nearest other points. k is clamped to size() - 1.
+    NeighborTable allNeighbors(std::size_t k, const Progress& progress = {}) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// Mean distance from each point to its nearest other point: the cloud's sample spacing, the
+// unit of the paper's merging rule and slice thickness.
+double meanSpacing(const NeighborTable& table);
+
+}  // namespace lithoscan

@@ -1,0 +1,179 @@
+#include "mesh/orientation.h"
+
+#include <algorithm>
+#include <queue>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace lithoscan {
+namespace {
+
+struct EdgeUse {
+    std::uint32_t lo, hi, face;
+    bool operator<(const EdgeUse& o) const noexcept {
+        return lo != o.lo ? lo < o.lo : (hi != o.hi ? hi < o.hi : face < o.face);
+    }
+};
+
+// True when face f runs the edge a -> b.
+bool runs(const Triangle& t, std::uint32_t a, std::uint32_t b) {
+    for (int k = 0; k < 3; ++k)
+        if (t[k] == a && t[(k + 1) % 3] == b) return true;
+    return false;
+}
+
+}  // namespace
+
+OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces) {
+    OrientationReport report;
+    const std::size_t nf = faces.size();
+    std::vector<EdgeUse> uses;
+    uses.reserve(nf * 3);
+    for (std::uint32_t f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = faces[f][k], b = faces[f][(k + 1) % 3];
+            uses.push_back({std::min(a, b), std::max(a, b), f});
+        }
+    std::sort(uses.begin(), uses.end());
+    // Face adjacency across manifold edges (exactly two faces), CSR; single-use edges are the
+    // borders, reported after the flips.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    std::vector<EdgeUse> single;
+    for (std::size_t i = 0; i < uses.size();) {
+        std::size_t j = i + 1;
+        while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
+        if (j - i == 2) pairs.emplace_back(uses[i].face, uses[i + 1].face);
+        if (j - i == 1) single.push_back(uses[i]);
+        i = j;
+    }
+    std::vector<EdgeUse>().swap(uses);
+    std::vector<std::uint32_t> start(nf + 1, 0);
+    for (const auto& [a, b] : pairs) { ++start[a + 1]; ++start[b + 1]; }
+    for (std::size_t f = 0; f < nf; ++f) start[f + 1] += start[f];
+    std::vector<std::uint32_t> adj(start[nf]);
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const auto& [a, b] : pairs) {
+        adj[fill[a]++] = b;
+        adj[fill[b]++] = a;
+    }
+    auto sharedEdgeAgrees = [&](std::uint32_t f, std::uint32_t g) {
+        // Agreeing faces run their shared edge in opposite directions.
+        const Triangle& a = faces[f];
+        const Triangle& b = faces[g];
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t x = a[k], y = a[(k + 1) % 3];
+            const bool hasX = std::find(b.begin(), b.end(), x) != b.end();
+            const bool hasY = std::find(b.begin(), b.end(), y) != b.end();
+            if (hasX && hasY) return runs(b, y, x);
+        }
+        return true;
+    };
+    std::vector<char> seen(nf, 0);
+    std::queue<std::uint32_t> queue;
+    for (std::uint32_t seed = 0; seed < nf; ++seed) {
+        if (seen[seed]) continue;
+        ++report.components;
+        seen[seed] = 1;
+        queue.push(seed);
+        while (!queue.empty()) {
+            const std::uint32_t f = queue.front();
+            queue.pop();
+            for (std::uint32_t e = start[f]; e < start[f + 1]; ++e) {
+                const std::uint32_t g = adj[e];
+                if (seen[g]) continue;
+                seen[g] = 1;
+                if (!sharedEdgeAgrees(f, g)) {
+                    std::swap(faces[g][1], faces[g][2]);
+                    ++report.flippedFaces;
+                }
+                queue.push(g);
+            }
+        }
+    }
+    for (const auto& [a, b] : pairs)
+        if (!sharedEdgeAgrees(a, b)) {
+            ++report.conflictingEdges;
+            report.conflictingFaces.push_back(a);
+            report.conflictingFaces.push_back(b);
+        }
+    std::sort(report.conflictingFaces.begin(), report.conflictingFaces.end());
+    report.conflictingFaces.erase(std::unique(report.conflictingFaces.begin(), report.conflictingFaces.end()),
+                                  report.conflictingFaces.end());
+    for (const EdgeUse& e : single) {
+        const bool forward = runs(faces[e.face], e.lo, e.hi);
+        report.borderHalfEdges.emplace_back(forward ? e.hi : e.lo, forward ? e.lo : e.hi);
+    }
+    std::sort(report.borderHalfEdges.begin(), report.borderHalfEdges.end());
+    return report;
+}
+
+void orientOutward(IndexedMesh& mesh, std::span<const Eigen::Vector3f> ref) {
+    auto& faces = mesh.triangles;
+    const std::size_t nv = mesh.vertices.size();
+    // Parts: faces connected through shared vertices (union-find).
+    std::vector<std::uint32_t> parent(nv);
+    for (std::uint32_t v = 0; v < nv; ++v) parent[v] = v;
+    auto find = [&](std::uint32_t a) {
+        while (parent[a] != a) a = parent[a] = parent[parent[a]];
+        return a;
+    };
+    for (const Triangle& t : faces) {
+        parent[find(t[0])] = find(t[1]);
+        parent[find(t[1])] = find(t[2]);
+    }
+    std::vector<std::uint32_t> part(faces.size());
+    std::vector<std::int64_t> partIndex(nv, -1);
+    std::size_t parts = 0;
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+        const std::uint32_t r = find(faces[f][0]);
+        if (partIndex[r] < 0) partIndex[r] = static_cast<std::int64_t>(parts++);
+        part[f] = static_cast<std::uint32_t>(partIndex[r]);
+    }
+    std::vector<Eigen::Vector3d> centroid(parts, Eigen::Vector3d::Zero());
+    std::vector<double> area(parts, 0.0), score(parts, 0.0);
+    // Explicit return type: an Eigen expression of the temporary position would dangle.
+    auto corner = [&](const Triangle& t, int k) -> Eigen::Vector3d { return mesh.vertices.position(t[k]).cast<double>(); };
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+        const Triangle& t = faces[f];
+        const double a = 0.5 * (corner(t, 1) - corner(t, 0)).cross(corner(t, 2) - corner(t, 0)).norm();
+        centroid[part[f]] += a * (corner(t, 0) + corner(t, 1) + corner(t, 2)) / 3.0;
+        area[part[f]] += a;
+    }
+    for (std::size_t p = 0; p < parts; ++p)
+        if (area[p] > 0) centroid[p] /= area[p];
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+        const Triangle& t = faces[f];
+        const Eigen::Vector3d areaNormal = 0.5 * (corner(t, 1) - corner(t, 0)).cross(corner(t, 2) - corner(t, 0));
+        if (!ref.empty()) {
+            score[part[f]] += areaNormal.dot((ref[t[0]] + ref[t[1]] + ref[t[2]]).cast<double>());
+        } else {
+            const Eigen::Vector3d c = (corner(t, 0) + corner(t, 1) + corner(t, 2)) / 3.0;
+            score[part[f]] += areaNormal.dot(c - centroid[part[f]]);
+        }
+    }
+    for (std::size_t f = 0; f < faces.size(); ++f)
+        if (score[part[f]] < 0) std::swap(faces[f][1], faces[f][2]);
+}
+
+OrientationReport orientFaces(IndexedMesh& mesh, std::span<const Eigen::Vector3f> ref) {
+    OrientationReport report = makeOrientationConsistent(mesh.triangles);
+    orientOutward(mesh, ref);
+    return report;
+}
+
+void computeVertexNormals(IndexedMesh& mesh) {
+    PointCloud& v = mesh.vertices;
+    v.enableNormals();
+    std::vector<Eigen::Vector3f> acc(v.size(), Eigen::Vector3f::Zero());
+    for (const Triangle& t : mesh.triangles) {
+        const Eigen::Vector3f n = (v.position(t[1]) - v.position(t[0])).cross(v.position(t[2]) - v.position(t[0]));
+        for (std::uint32_t i : t) acc[i] += n;
+    }
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        const float len = acc[i].norm();
+        v.setNormal(i, len > 0 ? Eigen::Vector3f(acc[i] / len) : Eigen::Vector3f::UnitZ());
+    }
+}
+
+}  // namespace lithoscan

@@ -1,0 +1,45 @@
+// Consistent face orientation. Reconstruction builds triangles as unordered vertex triples
+// (Gopi's rings do not need signed normals), so the orientation is decided here, once, over
+// the whole surface: faces are flipped to agree across every edge they share with one other
+// face (breadth-first over each connected part), and each part is then turned outward.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mesh/indexed_mesh.h"
+
+namespace lithoscan {
+
+struct OrientationReport {
+    std::size_t components = 0;
+    std::size_t flippedFaces = 0;
+    std::size_t conflictingEdges = 0;  // edges whose two faces could not be made to agree
+    std::vector<std::uint32_t> conflictingFaces;  // the faces on those edges, ascending
+    // Directed half-edges that no face runs while one face runs their reverse: the borders of
+    // the surface's gaps, each running the way a face filling the gap would (sorted).
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> borderHalfEdges;
+};
+
+// Flips faces so that faces sharing an edge run it in opposite directions, breadth-first over
+// each part connected through edges of exactly two faces. Which way each part faces is left
+// as it comes; orientOutward decides that.
+OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces);
+
+// Turns each connected part of an already consistent mesh outward (see orientFaces).
+void orientOutward(IndexedMesh& mesh, std::span<const Eigen::Vector3f> referenceNormals = {});
+
+// Outward means: where `referenceNormals` (one per vertex, e.g. oriented towards the head that
+// saw the point) are given, the side they favour; otherwise the side that makes the part's
+// signed volume about its centroid positive, which is outward for a closed or nearly closed
+// artifact.
+OrientationReport orientFaces(IndexedMesh& mesh, std::span<const Eigen::Vector3f> referenceNormals = {});
+
+// Area-weighted vertex normals from the faces (enables the vertex normal channel).
+void computeVertexNormals(IndexedMesh& mesh);
+
+}  // namespace lithoscan

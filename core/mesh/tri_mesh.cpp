@@ -1,0 +1,75 @@
+#include "mesh/tri_mesh.h"
+
+#include <vector>
+
+namespace lithoscan {
+
+TriMesh::TriMesh() {
+    add_property(label_, kFaceLabelProperty);
+    property(label_).set_persistent(true);
+}
+
+TriMesh toTriMesh(const IndexedMesh& in, TriMeshConversion* report) {
+    TriMesh mesh;
+    TriMeshConversion stats;
+    const PointCloud& v = in.vertices;
+    mesh.reserve(v.size(), in.triangles.size() * 3 / 2, in.triangles.size());
+    std::vector<TriMesh::VertexHandle> handle(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        const Eigen::Vector3f p = v.position(i);
+        handle[i] = mesh.add_vertex(TriMesh::Point(p.x(), p.y(), p.z()));
+        if (v.hasNormals()) {
+            const Eigen::Vector3f n = v.normal(i);
+            mesh.set_normal(handle[i], TriMesh::Normal(n.x(), n.y(), n.z()));
+        }
+    }
+    for (std::size_t f = 0; f < in.triangles.size(); ++f) {
+        const Triangle& t = in.triangles[f];
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+            ++stats.droppedDegenerateFaces;
+            continue;
+        }
+        TriMesh::FaceHandle fh = mesh.add_face(handle[t[0]], handle[t[1]], handle[t[2]]);
+        if (!fh.is_valid()) {
+            TriMesh::VertexHandle copy[3];
+            for (int k = 0; k < 3; ++k) {
+                copy[k] = mesh.add_vertex(mesh.point(handle[t[k]]));
+                mesh.set_normal(copy[k], mesh.normal(handle[t[k]]));
+            }
+            fh = mesh.add_face(copy[0], copy[1], copy[2]);
+            ++stats.facesOnDuplicatedVertices;
+        }
+        mesh.setFaceLabel(fh, in.hasFaceLabels() ? in.faceLabels[f] : kLabelNone);
+    }
+    if (!v.hasNormals()) mesh.update_vertex_normals();
+    mesh.update_face_normals();
+    if (report) *report = stats;
+    return mesh;
+}
+
+IndexedMesh toIndexedMesh(const TriMesh& mesh) {
+    IndexedMesh out;
+    std::vector<std::uint32_t> index(mesh.n_vertices(), UINT32_MAX);
+    out.vertices.enableNormals();
+    out.vertices.reserve(mesh.n_vertices());
+    for (auto vh : mesh.vertices()) {
+        if (mesh.status(vh).deleted()) continue;
+        index[vh.idx()] = static_cast<std::uint32_t>(out.vertices.size());
+        const auto& p = mesh.point(vh);
+        const auto& n = mesh.normal(vh);
+        out.vertices.addPoint({p[0], p[1], p[2]}, {n[0], n[1], n[2]});
+    }
+    out.triangles.reserve(mesh.n_faces());
+    out.faceLabels.reserve(mesh.n_faces());
+    for (auto fh : mesh.faces()) {
+        if (mesh.status(fh).deleted()) continue;
+        Triangle t{};
+        int k = 0;
+        for (auto vh : mesh.fv_range(fh)) t[k++] = index[vh.idx()];
+        out.triangles.push_back(t);
+        out.faceLabels.push_back(mesh.faceLabel(fh));
+    }
+    return out;
+}
+
+}  // namespace lithoscan

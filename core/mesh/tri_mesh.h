@@ -1,0 +1,50 @@
+// TriMesh: the OpenMesh half-edge triangle mesh the processing stages and the catalogue use,
+// with the properties the program relies on: per-face label (persistent, so OpenMesh's OM
+// format stores it) and vertex and face normals.
+#pragma once
+
+#include <cstdint>
+
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+
+#include "mesh/indexed_mesh.h"
+
+namespace lithoscan {
+
+struct TriMeshTraits : public OpenMesh::DefaultTraits {
+    using Point = OpenMesh::Vec3f;
+    using Normal = OpenMesh::Vec3f;
+    VertexAttributes(OpenMesh::Attributes::Normal | OpenMesh::Attributes::Status);
+    FaceAttributes(OpenMesh::Attributes::Normal | OpenMesh::Attributes::Status);
+    EdgeAttributes(OpenMesh::Attributes::Status);
+    HalfedgeAttributes(OpenMesh::Attributes::PrevHalfedge);
+};
+
+class TriMesh : public OpenMesh::TriMesh_ArrayKernelT<TriMeshTraits> {
+public:
+    static constexpr const char* kFaceLabelProperty = "f:label";
+
+    TriMesh();
+
+    std::int32_t faceLabel(FaceHandle f) const { return property(label_, f); }
+    void setFaceLabel(FaceHandle f, std::int32_t label) { property(label_, f) = label; }
+    OpenMesh::FPropHandleT<std::int32_t> labelProperty() const noexcept { return label_; }
+
+private:
+    OpenMesh::FPropHandleT<std::int32_t> label_;
+};
+
+struct TriMeshConversion {
+    std::size_t facesOnDuplicatedVertices = 0;  // faces OpenMesh refused as non-manifold
+    std::size_t droppedDegenerateFaces = 0;     // faces that repeat a vertex index
+};
+
+// Builds a TriMesh from an IndexedMesh. A face that would make an edge or vertex non-manifold
+// is kept on fresh copies of its vertices (as OpenMesh's own importer does), so no face is lost;
+// faces with a repeated index cannot exist in a half-edge mesh and are counted and dropped.
+TriMesh toTriMesh(const IndexedMesh& mesh, TriMeshConversion* report = nullptr);
+
+// Plain arrays from a TriMesh; deleted elements are skipped and indices compacted.
+IndexedMesh toIndexedMesh(const TriMesh& mesh);
+
+}  // namespace lithoscan

@@ -1,0 +1,108 @@
+#include "geometry/knn_index.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+using namespace lithoscan;
+
+namespace {
+
+PointCloud randomCloud(std::size_t n, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-10.f, 10.f);
+    PointCloud c;
+    for (std::size_t i = 0; i < n; ++i) c.addPoint({u(rng), u(rng), u(rng)});
+    return c;
+}
+
+std::vector<float> bruteForceSquared(const PointCloud& c, const Eigen::Vector3f& q) {
+    std::vector<float> d;
+    for (std::size_t i = 0; i < c.size(); ++i) d.push_back((c.position(i) - q).squaredNorm());
+    std::sort(d.begin(), d.end());
+    return d;
+}
+
+}  // namespace
+
+TEST(KnnIndex, KnnMatchesBruteForce) {
+    const PointCloud c = randomCloud(2000, 1);
+    const KnnIndex index(c);
+    std::vector<Neighbor> out;
+    const Eigen::Vector3f q(0.5f, -1.f, 2.f);
+    ASSERT_EQ(index.knn(q, 12, out), 12u);
+    const auto truth = bruteForceSquared(c, q);
+    for (std::size_t j = 0; j < 12; ++j) {
+        EXPECT_FLOAT_EQ(out[j].squaredDistance, truth[j]);
+        EXPECT_FLOAT_EQ((c.position(out[j].index) - q).squaredNorm(), truth[j]);
+    }
+}
+
+TEST(KnnIndex, RadiusFindsExactlyThePointsInside) {
+    const PointCloud c = randomCloud(3000, 2);
+    const KnnIndex index(c);
+    std::vector<Neighbor> out;
+    const Eigen::Vector3f q(1, 1, 1);
+    index.radius(q, 3.f, out);
+    const auto truth = bruteForceSquared(c, q);
+    const auto inside = std::count_if(truth.begin(), truth.end(), [](float d2) { return d2 <= 9.f; });
+    EXPECT_EQ(static_cast<long>(out.size()), inside);
+    EXPECT_TRUE(std::is_sorted(out.begin(), out.end(),
+                               [](const Neighbor& a, const Neighbor& b) { return a.squaredDistance < b.squaredDistance; }));
+}
+
+TEST(KnnIndex, NearestDistanceAndEmptyIndex) {
+    PointCloud c;
+    c.addPoint({0, 0, 0});
+    c.addPoint({3, 4, 0});
+    const KnnIndex index(c);
+    EXPECT_FLOAT_EQ(index.nearestDistance({3, 4, 1}), 1.f);
+    EXPECT_EQ(index.nearest({3, 4, 1}).index, 1u);
+    const KnnIndex empty{PointCloud{}};
+    EXPECT_EQ(empty.nearest({0, 0, 0}).index, UINT32_MAX);
+    std::vector<Neighbor> out;
+    EXPECT_EQ(empty.knn({0, 0, 0}, 5, out), 0u);
+}
+
+TEST(KnnIndex, AllNeighborsLeaveThePointItselfOut) {
+    const PointCloud c = randomCloud(500, 3);
+    const KnnIndex index(c);
+    const NeighborTable t = index.allNeighbors(8);
+    ASSERT_EQ(t.pointCount(), 500u);
+    for (std::size_t i = 0; i < 500; ++i) {
+        const auto nb = t.neighbors(i);
+        EXPECT_EQ(std::count(nb.begin(), nb.end(), static_cast<std::uint32_t>(i)), 0);
+        const auto truth = bruteForceSquared(c, c.position(i));  // truth[0] is the point itself
+        EXPECT_FLOAT_EQ(t.squaredDistances(i)[0], truth[1]);
+        EXPECT_FLOAT_EQ(t.squaredDistances(i)[7], truth[8]);
+    }
+}
+
+TEST(KnnIndex, DuplicatePointsAreEachOthersNeighbours) {
+    PointCloud c;
+    for (int i = 0; i < 4; ++i) c.addPoint({1, 1, 1});
+    c.addPoint({5, 5, 5});
+    const KnnIndex index(c);
+    const NeighborTable t = index.allNeighbors(3);
+    for (std::size_t i = 0; i < 4; ++i) {
+        for (float d2 : t.squaredDistances(i)) EXPECT_EQ(d2, 0.f);
+        const auto nb = t.neighbors(i);
+        EXPECT_EQ(std::count(nb.begin(), nb.end(), static_cast<std::uint32_t>(i)), 0);
+    }
+}
+
+TEST(KnnIndex, KIsClampedToTheCloud) {
+    const PointCloud c = randomCloud(4, 4);
+    const NeighborTable t = KnnIndex(c).allNeighbors(10);
+    EXPECT_EQ(t.k, 3u);
+    EXPECT_EQ(t.pointCount(), 4u);
+}
+
+TEST(KnnIndex, MeanSpacingOfAGridIsItsPitch) {
+    PointCloud c;
+    for (int i = 0; i < 40; ++i)
+        for (int j = 0; j < 40; ++j) c.addPoint({0.25f * i, 0.25f * j, 0.f});
+    const NeighborTable t = KnnIndex(c).allNeighbors(4);
+    EXPECT_NEAR(meanSpacing(t), 0.25, 1e-6);
+}
