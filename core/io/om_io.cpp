@@ -1,0 +1,154 @@
+// OpenMesh's OM format through OpenMesh's own reader and writer (OpenMesh::IO::read_mesh /
+// write_mesh with an in-memory stream), which store every persistent property. The file is
+// checked before OpenMesh reads it and the connectivity after (om_check.h), and the write goes
+// through AtomicFileWriter like every other format.
+//
+// Labels: OpenMesh's OM writer skips properties whose name has ':' as its second character
+// (OMWriter.cc: those are its own "v:points", "f:normals", ...), so TriMesh's "f:label" is never
+// written under that name. It is stored as the face property "label" and restored from it.
+#include <exception>
+#include <istream>
+#include <optional>
+#include <ostream>
+#include <streambuf>
+#include <string_view>
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+
+#include "base/error.h"
+#include "io/atomic_file.h"
+#include "io/file_bytes.h"
+#include "io/formats.h"
+#include "io/om_check.h"
+
+namespace lithoscan::io {
+namespace {
+
+constexpr std::string_view kLabelName = TriMesh::kFaceLabelProperty;
+// True while OpenMesh would refuse to write the label under TriMesh's own name.
+constexpr bool kLabelNameReserved = kLabelName.size() >= 2 && kLabelName[1] == ':';
+constexpr const char* kStoredLabelName = kLabelNameReserved ? "label" : TriMesh::kFaceLabelProperty;
+
+// An input stream over the bytes already in memory (no copy into a stringstream).
+class MemoryInput : public std::streambuf {
+public:
+    explicit MemoryInput(std::string_view bytes) {
+        char* p = const_cast<char*>(bytes.data());  // read only: no put area is set
+        setg(p, p, p + bytes.size());
+    }
+
+protected:
+    pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode which) override {
+        if (!(which & std::ios_base::in)) return pos_type(off_type(-1));
+        const off_type base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? gptr() - eback() : egptr() - eback();
+        const off_type target = base + off;
+        if (target < 0 || target > egptr() - eback()) return pos_type(off_type(-1));
+        setg(eback(), eback() + target, egptr());
+        return pos_type(target);
+    }
+    pos_type seekpos(pos_type pos, std::ios_base::openmode which) override {
+        return seekoff(off_type(pos), std::ios_base::beg, which);
+    }
+};
+
+// An output stream into an AtomicFileWriter. The stream machinery swallows exceptions from a
+// streambuf, so a failed write is remembered and rethrown once OpenMesh returns.
+class AtomicOutput : public std::streambuf {
+public:
+    explicit AtomicOutput(AtomicFileWriter& file) : file_(file) {}
+    void rethrowFailure() const {
+        if (failure_) std::rethrow_exception(failure_);
+    }
+
+protected:
+    std::streamsize xsputn(const char* s, std::streamsize n) override {
+        if (failure_) return 0;
+        try {
+            file_.write(s, static_cast<std::size_t>(n));
+            return n;
+        } catch (...) {
+            failure_ = std::current_exception();
+            return 0;
+        }
+    }
+    int_type overflow(int_type c) override {
+        if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+        const char ch = traits_type::to_char_type(c);
+        return xsputn(&ch, 1) == 1 ? c : traits_type::eof();
+    }
+
+private:
+    AtomicFileWriter& file_;
+    std::exception_ptr failure_;
+};
+
+bool hasDeletedElements(const TriMesh& mesh) {
+    for (auto v : mesh.all_vertices()) if (mesh.status(v).deleted()) return true;
+    for (auto f : mesh.all_faces()) if (mesh.status(f).deleted()) return true;
+    for (auto e : mesh.all_edges()) if (mesh.status(e).deleted()) return true;
+    return false;
+}
+
+}  // namespace
+
+TriMesh readOm(const std::filesystem::path& path) {
+    const FileBytes bytes = readWholeFile(path);
+    checkOmStructure(bytes.view(), path);
+
+    TriMesh mesh;
+    OpenMesh::FPropHandleT<std::int32_t> stored;
+    if (kLabelNameReserved) mesh.add_property(stored, kStoredLabelName);
+    MemoryInput buffer(bytes.view());
+    std::istream in(&buffer);
+    OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::FaceNormal;
+    if (!OpenMesh::IO::read_mesh(mesh, in, ".om", options)) {
+        throw IoError(path, "OpenMesh could not read the OM file (see its message on the console)");
+    }
+    checkOmTopology(mesh, path);
+
+    if (kLabelNameReserved) {
+        // The reader of format 2.2 also adds a property of the stored name and type; ours is
+        // the first of that name, which is the one it filled.
+        for (auto f : mesh.faces()) mesh.setFaceLabel(f, mesh.property(stored, f));
+        mesh.remove_property(stored);
+        for (OpenMesh::FPropHandleT<std::int32_t> extra; mesh.get_property_handle(extra, kStoredLabelName);) {
+            mesh.remove_property(extra);
+        }
+    }
+    if (!options.check(OpenMesh::IO::Options::FaceNormal)) mesh.update_face_normals();
+    if (!options.check(OpenMesh::IO::Options::VertexNormal)) mesh.update_vertex_normals();
+    return mesh;
+}
+
+void writeOm(const std::filesystem::path& path, const TriMesh& mesh, const WriteOptions& options) {
+    // A copy is written when the mesh has deleted elements (the OM writer would store them as
+    // live ones) or when the label must be mirrored under a writable name or hidden.
+    const bool deleted = hasDeletedElements(mesh);
+    std::optional<TriMesh> copy;
+    if (deleted || (options.writeLabels == kLabelNameReserved)) {
+        copy.emplace(mesh);
+        if (deleted) copy->garbage_collection();
+        if (options.writeLabels) {
+            OpenMesh::FPropHandleT<std::int32_t> stored;
+            copy->add_property(stored, kStoredLabelName);
+            copy->property(stored).set_persistent(true);
+            for (auto f : copy->faces()) copy->property(stored, f) = copy->faceLabel(f);
+        } else {
+            copy->property(copy->labelProperty()).set_persistent(false);
+        }
+    }
+    const TriMesh& out = copy ? *copy : mesh;
+
+    OpenMesh::IO::Options flags = OpenMesh::IO::Options::Binary;
+    if (options.writeNormals) flags += OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::FaceNormal;
+    AtomicFileWriter file(path, options.syncToDisk);
+    AtomicOutput buffer(file);
+    std::ostream stream(&buffer);
+    const bool ok = OpenMesh::IO::write_mesh(out, stream, ".om", flags);
+    stream.flush();
+    buffer.rethrowFailure();
+    if (!ok || !stream) throw IoError(path, "OpenMesh could not write the OM file");
+    file.commit();
+}
+
+}  // namespace lithoscan::io
