@@ -1,0 +1,135 @@
+#include "reconstruction/layer_slicing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Eigenvalues>
+
+namespace lithoscan {
+namespace {
+
+struct SlicePoint {
+    float s, t;          // second coordinate and thickness coordinate
+    std::uint32_t index;
+};
+
+// The angle at an end of a slice: between the mean directions from the end point to the
+// nearby points of either layer, in the slice's (second, thickness) plane.
+bool endAngle(const std::vector<SlicePoint>& pts, const std::vector<std::uint8_t>& layer, const SlicePoint& end,
+              float radius, float& degrees) {
+    Eigen::Vector2f dir[2] = {Eigen::Vector2f::Zero(), Eigen::Vector2f::Zero()};
+    int count[2] = {0, 0};
+    for (const SlicePoint& p : pts) {
+        if (p.index == end.index) continue;
+        const Eigen::Vector2f d(p.s - end.s, p.t - end.t);
+        const float len = d.norm();
+        if (len <= 0.f || len > radius) continue;
+        const int l = layer[p.index];
+        dir[l] += d / len;
+        ++count[l];
+    }
+    if (count[0] < 3 || count[1] < 3) return false;
+    const Eigen::Vector2f a = dir[0].normalized(), b = dir[1].normalized();
+    degrees = std::acos(std::clamp(a.dot(b), -1.f, 1.f)) * 180.f / std::numbers::pi_v<float>;
+    return true;
+}
+
+}  // namespace
+
+LayerSplit splitIntoLayers(std::span<const Eigen::Vector3f> points, float spacing, const LayerSlicingOptions& o) {
+    LayerSplit split;
+    const std::size_t n = points.size();
+    split.layer.assign(n, 0);
+    split.sliceAxis = Eigen::Vector3f::UnitX();
+    split.secondAxis = Eigen::Vector3f::UnitY();
+    split.thicknessAxis = Eigen::Vector3f::UnitZ();
+    if (n < 4 || spacing <= 0.f) return split;
+
+    // Step 1: principal axes.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : points) mean += p.cast<double>();
+    mean /= static_cast<double>(n);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : points) {
+        const Eigen::Vector3d d = p.cast<double>() - mean;
+        cov.noalias() += d * d.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
+    split.thicknessAxis = solver.eigenvectors().col(0).cast<float>();
+    split.secondAxis = solver.eigenvectors().col(1).cast<float>();
+    split.sliceAxis = solver.eigenvectors().col(2).cast<float>();
+    const Eigen::Vector3f origin = mean.cast<float>();
+
+    // Step 2: slices.
+    const float thickness = o.sliceThicknessFactor * spacing;
+    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+    std::vector<float> along(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        along[i] = (points[i] - origin).dot(split.sliceAxis);
+        lo = std::min(lo, along[i]);
+        hi = std::max(hi, along[i]);
+    }
+    split.slices = static_cast<std::size_t>((hi - lo) / thickness) + 1;
+    std::vector<std::vector<SlicePoint>> slices(split.slices);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto k = std::min(split.slices - 1, static_cast<std::size_t>((along[i] - lo) / thickness));
+        const Eigen::Vector3f d = points[i] - origin;
+        slices[k].push_back({d.dot(split.secondAxis), d.dot(split.thicknessAxis), static_cast<std::uint32_t>(i)});
+    }
+
+    std::vector<float> angles;
+    std::vector<Eigen::Vector2f> line;
+    for (auto& slice : slices) {
+        const std::size_t m = slice.size();
+        if (m == 0) continue;
+        // Step 3: order by the second coordinate.
+        std::sort(slice.begin(), slice.end(), [](const SlicePoint& a, const SlicePoint& b) {
+            return a.s != b.s ? a.s < b.s : a.index < b.index;
+        });
+        // Steps 4-5: subsets, mass centres, polyline from the first to the last point.
+        const std::size_t k = std::max(o.minSubsetPoints, (m + o.subsetsPerSlice - 1) / o.subsetsPerSlice);
+        line.clear();
+        line.emplace_back(slice.front().s, slice.front().t);
+        for (std::size_t b = 0; b < m; b += k) {
+            const std::size_t e = std::min(m, b + k);
+            Eigen::Vector2f c = Eigen::Vector2f::Zero();
+            for (std::size_t j = b; j < e; ++j) c += Eigen::Vector2f(slice[j].s, slice[j].t);
+            line.push_back(c / static_cast<float>(e - b));
+        }
+        line.emplace_back(slice.back().s, slice.back().t);
+        // Step 6: the side of the polyline (it is monotone in s, so interpolate t at s).
+        std::size_t seg = 0;
+        for (const SlicePoint& p : slice) {
+            while (seg + 2 < line.size() && line[seg + 1].x() < p.s) ++seg;
+            const Eigen::Vector2f& a = line[seg];
+            const Eigen::Vector2f& b = line[seg + 1];
+            const float w = b.x() > a.x() ? std::clamp((p.s - a.x()) / (b.x() - a.x()), 0.f, 1.f) : 0.5f;
+            const float mid = a.y() + w * (b.y() - a.y());
+            split.layer[p.index] = p.t >= mid ? 0 : 1;
+        }
+        // Margin angle at both ends.
+        float deg = 0.f;
+        const float radius = o.marginProbeFactor * spacing;
+        // Only slices much wider than the probe: across a narrow slice (the rounded end of an
+        // artifact) the probe would take the whole section for a sharp corner.
+        if (m >= 12 && slice.back().s - slice.front().s > 4.f * radius) {
+            if (endAngle(slice, split.layer, slice.front(), radius, deg)) angles.push_back(deg);
+            if (endAngle(slice, split.layer, slice.back(), radius, deg)) angles.push_back(deg);
+        }
+    }
+    split.measuredEnds = angles.size();
+    split.sharpEnds = static_cast<std::size_t>(
+        std::count_if(angles.begin(), angles.end(), [&](float a) { return a < o.sharpAngleDegrees; }));
+    if (!angles.empty()) {
+        std::nth_element(angles.begin(), angles.begin() + angles.size() / 2, angles.end());
+        split.medianEndAngleDegrees = angles[angles.size() / 2];
+    }
+    return split;
+}
+
+bool needsLayers(const LayerSplit& split, const LayerSlicingOptions& o) {
+    return split.measuredEnds > 0 && split.sharpEndsFraction() >= o.sharpFraction;
+}
+
+}  // namespace lithoscan

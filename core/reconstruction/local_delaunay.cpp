@@ -1,0 +1,168 @@
+#include "reconstruction/local_delaunay.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Geometry>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace lithoscan {
+
+void tangentBasis(const Eigen::Vector3f& n, Eigen::Vector3f& u, Eigen::Vector3f& v) noexcept {
+    // Cross with the axis least aligned with n: stable, and the same for the same n.
+    const Eigen::Vector3f a = std::abs(n.x()) < 0.6f ? Eigen::Vector3f::UnitX()
+                              : std::abs(n.y()) < 0.6f ? Eigen::Vector3f::UnitY()
+                                                       : Eigen::Vector3f::UnitZ();
+    u = n.cross(a).normalized();
+    v = n.cross(u);
+}
+
+namespace {
+
+struct Mapped {
+    float x, y;        // inverted tangent-plane position (same direction from p as the mapped one)
+    std::uint32_t id;  // index of the candidate; UINT32_MAX for p itself (the origin)
+};
+
+double cross(const Mapped& o, const Mapped& a, const Mapped& b) {
+    return (double(a.x) - o.x) * (double(b.y) - o.y) - (double(a.y) - o.y) * (double(b.x) - o.x);
+}
+
+// Andrew's monotone chain; returns the hull counter-clockwise, collinear points left out.
+void convexHull(std::vector<Mapped>& pts, std::vector<Mapped>& hull) {
+    std::sort(pts.begin(), pts.end(), [](const Mapped& a, const Mapped& b) {
+        return a.x != b.x ? a.x < b.x : (a.y != b.y ? a.y < b.y : a.id < b.id);
+    });
+    hull.clear();
+    const std::size_t n = pts.size();
+    if (n < 3) {
+        hull = pts;
+        return;
+    }
+    hull.resize(2 * n);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+        hull[k++] = pts[i];
+    }
+    for (std::size_t i = n - 1, t = k + 1; i > 0; --i) {
+        while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i - 1]) <= 0) --k;
+        hull[k++] = pts[i - 1];
+    }
+    hull.resize(k - 1);
+}
+
+struct RingBuilder {
+    std::vector<Mapped> pts, hull;
+    std::vector<std::uint32_t> ring;
+    std::vector<std::uint8_t> open;
+
+    void build(std::size_t i, std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> normals,
+               const NeighborTable& knn, std::span<const float> spacing, const LocalDelaunayOptions& o) {
+        ring.clear();
+        open.clear();
+        pts.clear();
+        const Eigen::Vector3f p = points[i];
+        Eigen::Vector3f u, v;
+        tangentBasis(normals[i], u, v);
+        const float radius = o.mu * spacing[i];
+        const float r2 = radius * radius;
+        const float tiny2 = 1e-8f * spacing[i] * spacing[i];
+        pts.push_back({0.f, 0.f, UINT32_MAX});
+        const auto nb = knn.neighbors(i);
+        const auto d2 = knn.squaredDistances(i);
+        for (std::size_t j = 0; j < nb.size(); ++j) {
+            if (d2[j] > r2) break;  // rows are sorted: the rest is outside the sphere of influence
+            if (d2[j] <= tiny2) continue;
+            const Eigen::Vector3f d = points[nb[j]] - p;
+            const float tx = d.dot(u), ty = d.dot(v);
+            const float t2 = tx * tx + ty * ty;
+            if (t2 <= tiny2) continue;  // straight along the normal: no direction in the plane
+            // Rotation onto the plane: same direction as the projection, same distance to p.
+            const float scale = std::sqrt(d2[j] / t2);
+            const float mx = tx * scale, my = ty * scale;
+            const float m2 = d2[j];
+            pts.push_back({mx / m2, my / m2, nb[j]});
+        }
+        if (pts.size() < 3) return;
+        convexHull(pts, hull);
+        // Rotate the hull so that it starts after the origin if the origin is on it.
+        auto originIt = std::find_if(hull.begin(), hull.end(), [](const Mapped& m) { return m.id == UINT32_MAX; });
+        const bool onBorder = originIt != hull.end();
+        if (onBorder) std::rotate(hull.begin(), originIt + 1, hull.end());
+        for (const Mapped& m : hull)
+            if (m.id != UINT32_MAX) ring.push_back(m.id);
+        const std::size_t n = ring.size();
+        if (n < 2) {
+            ring.clear();
+            return;
+        }
+        // Hull order is counter-clockwise about the origin. A sector is open when it wraps over
+        // the origin (p on the border) or is wider than the limit; the width test uses the
+        // sine and cosine of the sector (cross and dot), no trigonometry.
+        const float cosLimit = std::cos(o.maxSectorDegrees * std::numbers::pi_v<float> / 180.f);
+        directions.clear();
+        for (const Mapped& m : hull)
+            if (m.id != UINT32_MAX) directions.emplace_back(m.x, m.y);
+        for (std::size_t h = 0; h < n; ++h) {
+            const Eigen::Vector2f& a = directions[h];
+            const Eigen::Vector2f& b = directions[(h + 1) % n];
+            const float cross = a.x() * b.y() - a.y() * b.x();
+            const float cosine = a.dot(b) / (a.norm() * b.norm());
+            const bool wide = cross < 0.f || cosine < cosLimit;
+            const bool wrapsOverOrigin = onBorder && h == n - 1;
+            open.push_back((wrapsOverOrigin || wide || n == 2) ? 1 : 0);
+        }
+    }
+    std::vector<Eigen::Vector2f> directions;
+};
+
+}  // namespace
+
+LocalRings computeLocalRings(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> normals,
+                             const NeighborTable& knn, std::span<const float> spacing,
+                             const LocalDelaunayOptions& options, const Progress& progress) {
+    const std::size_t n = points.size();
+    LocalRings rings;
+    rings.offset.assign(n + 1, 0);
+    if (n < 3 || knn.pointCount() != n) return rings;
+    // Two passes over blocks: rings are built into per-block buffers, then concatenated in
+    // block order so that the result does not depend on the thread count.
+    const std::size_t block = 4096;
+    const std::size_t blocks = (n + block - 1) / block;
+    std::vector<std::vector<std::uint32_t>> blockRing(blocks);
+    std::vector<std::vector<std::uint8_t>> blockOpen(blocks);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+        RingBuilder b;
+        for (std::size_t blk = r.begin(); blk != r.end(); ++blk) {
+            if (progress.cancelled()) return;
+            const std::size_t begin = blk * block, end = std::min(n, begin + block);
+            auto& outRing = blockRing[blk];
+            auto& outOpen = blockOpen[blk];
+            outRing.reserve((end - begin) * 7);
+            outOpen.reserve((end - begin) * 7);
+            for (std::size_t i = begin; i < end; ++i) {
+                b.build(i, points, normals, knn, spacing, options);
+                rings.offset[i + 1] = static_cast<std::uint32_t>(b.ring.size());
+                outRing.insert(outRing.end(), b.ring.begin(), b.ring.end());
+                outOpen.insert(outOpen.end(), b.open.begin(), b.open.end());
+            }
+        }
+    });
+    progress.throwIfCancelled();
+    for (std::size_t i = 0; i < n; ++i) rings.offset[i + 1] += rings.offset[i];
+    rings.neighbor.reserve(rings.offset[n]);
+    rings.sectorOpen.reserve(rings.offset[n]);
+    for (std::size_t blk = 0; blk < blocks; ++blk) {
+        rings.neighbor.insert(rings.neighbor.end(), blockRing[blk].begin(), blockRing[blk].end());
+        rings.sectorOpen.insert(rings.sectorOpen.end(), blockOpen[blk].begin(), blockOpen[blk].end());
+        std::vector<std::uint32_t>().swap(blockRing[blk]);
+        std::vector<std::uint8_t>().swap(blockOpen[blk]);
+    }
+    return rings;
+}
+
+}  // namespace lithoscan

@@ -1,0 +1,303 @@
+// The reconstruction pipeline of reconstruction.h: neighbours, normals, layers, rings,
+// triangles, gap closing and orientation, with the time of each stage.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include "geometry/normals.h"
+#include "mesh/orientation.h"
+#include "reconstruction/reconstruction.h"
+#include "reconstruction/triangle_assembly.h"
+
+namespace lithoscan {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Local spacing s of the sphere of influence: the nearest-neighbour distance averaged over the
+// point and its six nearest neighbours. The paper's s is p's own nearest distance; averaging
+// keeps a near-duplicate pair or a noisy point from shrinking the sphere to nothing.
+std::vector<float> localSpacing(const NeighborTable& t) {
+    const std::size_t n = t.pointCount();
+    std::vector<float> d1(n), s(n);
+    for (std::size_t i = 0; i < n; ++i) d1[i] = std::sqrt(t.squaredDistances(i)[0]);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const auto nb = t.neighbors(i);
+            const std::size_t m = std::min<std::size_t>(6, nb.size());
+            float sum = d1[i];
+            for (std::size_t j = 0; j < m; ++j) sum += d1[nb[j]];
+            s[i] = sum / static_cast<float>(m + 1);
+        }
+    });
+    return s;
+}
+
+// The frame of a border point that both layers share. Its faces of the first layer and the
+// ones of the second must not overlap about this normal. At a sharp margin the two layers'
+// normals point to opposite sides of the thickness axis, and their bisector, which looks out
+// over the edge, separates the two fans; where the split runs through a smooth part of the
+// surface the two normals agree and their mean serves.
+Eigen::Vector3f borderFrame(Eigen::Vector3f first, Eigen::Vector3f second, const Eigen::Vector3f& thickness) {
+    constexpr float kClear = 0.3f;  // |n . t| above this: the normal clearly faces up or down
+    if (std::abs(first.dot(thickness)) > kClear && std::abs(second.dot(thickness)) > kClear) {
+        if (first.dot(thickness) < 0) first = -first;
+        if (second.dot(thickness) > 0) second = -second;
+        const Eigen::Vector3f bisector = first + second;
+        if (bisector.norm() > 0.2f) return bisector.normalized();
+    }
+    if (first.dot(second) < 0) second = -second;
+    const Eigen::Vector3f mean = first + second;
+    return mean.norm() > 0 ? Eigen::Vector3f(mean.normalized()) : first;
+}
+
+// Point indices sorted along a Z-order curve over the cloud's bounding box (21 bits an axis).
+std::vector<std::uint32_t> mortonOrder(const PointCloud& cloud) {
+    const std::size_t n = cloud.size();
+    const Aabb box = cloud.bounds();
+    const Eigen::Vector3f extent = box.size().cwiseMax(Eigen::Vector3f::Constant(1e-6f));
+    auto spread = [](std::uint64_t x) {  // 21 bits -> every third of 63
+        x &= 0x1fffff;
+        x = (x | x << 32) & 0x1f00000000ffffULL;
+        x = (x | x << 16) & 0x1f0000ff0000ffULL;
+        x = (x | x << 8) & 0x100f00f00f00f00fULL;
+        x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+        x = (x | x << 2) & 0x1249249249249249ULL;
+        return x;
+    };
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const Eigen::Vector3f q = (cloud.position(i) - box.min).cwiseQuotient(extent) * 2097151.f;
+            const std::uint64_t code = spread(static_cast<std::uint64_t>(q.x())) |
+                                       spread(static_cast<std::uint64_t>(q.y())) << 1 |
+                                       spread(static_cast<std::uint64_t>(q.z())) << 2;
+            keys[i] = {code, static_cast<std::uint32_t>(i)};
+        }
+    });
+    tbb::parallel_sort(keys.begin(), keys.end());
+    std::vector<std::uint32_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = keys[i].second;
+    return order;
+}
+
+struct Pass {
+    std::vector<Eigen::Vector3f> points, normals;
+    NeighborTable knn;
+    std::vector<float> spacing;
+};
+
+// kNN and unsigned PCA normals of a subset of the points.
+Pass preparePass(std::span<const Eigen::Vector3f> all, std::span<const std::uint32_t> subset, std::size_t k,
+                 const Progress& progress) {
+    Pass pass;
+    pass.points.resize(subset.size());
+    for (std::size_t i = 0; i < subset.size(); ++i) pass.points[i] = all[subset[i]];
+    const KnnIndex index(std::span<const Eigen::Vector3f>(pass.points));
+    pass.knn = index.allNeighbors(k, progress);
+    PointCloud local(pass.points.size());
+    for (std::size_t i = 0; i < pass.points.size(); ++i) local.setPosition(i, pass.points[i]);
+    estimateNormals(local, pass.knn, NormalOptions{.k = k, .orientation = NormalOrientation::None});
+    pass.normals.resize(pass.points.size());
+    for (std::size_t i = 0; i < pass.points.size(); ++i) pass.normals[i] = local.normal(i);
+    pass.spacing = localSpacing(pass.knn);
+    return pass;
+}
+
+}  // namespace
+
+IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o, const Progress& progress,
+                        ReconstructionReport* reportOut) {
+    const auto t0 = Clock::now();
+    ReconstructionReport report;
+    report.inputPoints = cloud.size();
+    if (cloud.size() < 3)
+        throw InvalidArgument("reconstruction needs at least 3 points, the cloud has " + std::to_string(cloud.size()));
+    if (o.k < 4) throw InvalidArgument("reconstruction needs k >= 4 neighbours");
+    if (!(o.mu > 1.f)) throw InvalidArgument("reconstruction needs mu > 1");
+
+    // Step 1 on the whole cloud, then merge duplicates (scanners repeat points where heads
+    // overlap; a duplicate has no tangent-plane direction and no Delaunay cell).
+    auto t = Clock::now();
+    // Work in Morton (Z-curve) order: neighbours in space become neighbours in memory, which
+    // the k-d tree queries and every per-point loop after them feel (scanners and samplers
+    // deliver points in no such order).
+    const std::vector<std::uint32_t> order = mortonOrder(cloud);
+    std::vector<Eigen::Vector3f> input(cloud.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i) input[i] = cloud.position(order[i]);
+    NeighborTable knn = KnnIndex(std::span<const Eigen::Vector3f>(input)).allNeighbors(o.k, progress.sub(0.0, 0.15));
+    report.meanSpacing = meanSpacing(knn);
+    const float tolerance = o.duplicateTolerance * static_cast<float>(report.meanSpacing);
+    std::vector<std::uint32_t> kept;
+    kept.reserve(input.size());
+    for (std::uint32_t i = 0; i < input.size(); ++i) {
+        bool duplicate = false;
+        const auto nb = knn.neighbors(i);
+        const auto d2 = knn.squaredDistances(i);
+        for (std::size_t j = 0; j < nb.size() && d2[j] <= tolerance * tolerance; ++j)
+            if (nb[j] < i) duplicate = true;
+        if (!duplicate) kept.push_back(i);
+    }
+    report.duplicatePoints = input.size() - kept.size();
+    std::vector<Eigen::Vector3f> pts;
+    if (report.duplicatePoints > 0) {
+        pts.resize(kept.size());
+        for (std::size_t i = 0; i < kept.size(); ++i) pts[i] = input[kept[i]];
+        knn = NeighborTable{};
+    } else {
+        pts = std::move(input);
+    }
+    report.usedPoints = pts.size();
+    const std::size_t n = pts.size();
+    if (n < 3) throw InvalidArgument("reconstruction needs at least 3 distinct points");
+    report.secondsNeighbours = since(t);
+    progress.throwIfCancelled();
+
+    // Layers (section IV steps 1-6) and the decision whether to use them.
+    t = Clock::now();
+    bool useLayers = false;
+    LayerSplit split;
+    if (o.layers != LayerMode::Off) {
+        split = splitIntoLayers(pts, static_cast<float>(report.meanSpacing), o.slicing);
+        report.medianMarginAngleDegrees = split.medianEndAngleDegrees;
+        report.sharpMarginFraction = split.sharpEndsFraction();
+        useLayers = o.layers == LayerMode::On || needsLayers(split, o.slicing);
+    }
+    report.layersUsed = useLayers;
+    report.secondsLayers = since(t);
+
+    TriangleAssembly assembly(pts, std::vector<Eigen::Vector3f>(n, Eigen::Vector3f::UnitZ()));
+    std::vector<float> maxEdge(n, 0.f);
+    const LocalDelaunayOptions ringOptions{.mu = o.mu, .maxSectorDegrees = o.maxSectorDegrees};
+    std::vector<std::uint8_t> shared;
+    std::vector<Eigen::Vector3f> firstNormal;  // layer-0 normals of the shared border points
+    auto runPass = [&](std::span<const std::uint32_t> subset, Pass pass, const Progress& p) {
+        auto tr = Clock::now();
+        for (std::size_t i = 0; i < subset.size(); ++i) {
+            const std::uint32_t g = subset[i];
+            if (!shared.empty() && shared[g]) {
+                assembly.setFrameNormal(g, borderFrame(firstNormal[g], pass.normals[i], split.thicknessAxis));
+            } else {
+                assembly.setFrameNormal(g, pass.normals[i]);
+                maxEdge[g] = o.mu * pass.spacing[i];
+            }
+        }
+        const LocalRings rings = computeLocalRings(pass.points, pass.normals, pass.knn, pass.spacing, ringOptions, p);
+        std::vector<Eigen::Vector3f>().swap(pass.points);
+        pass.knn = NeighborTable{};
+        report.secondsRings += since(tr);
+        tr = Clock::now();
+        assembly.addPass(rings, subset, maxEdge, shared);
+        report.secondsAssembly += since(tr);
+    };
+    auto timedPrepare = [&](std::span<const std::uint32_t> subset, const Progress& p) {
+        auto tn = Clock::now();
+        Pass pass = preparePass(pts, subset, o.k, p);
+        report.secondsNormals += since(tn);
+        return pass;
+    };
+
+    if (!useLayers) {
+        std::vector<std::uint32_t> all(n);
+        std::iota(all.begin(), all.end(), 0u);
+        Pass pass;
+        if (knn.pointCount() == n) {
+            // Reuse step 1's neighbours for the single pass.
+            auto tn = Clock::now();
+            pass.points = pts;
+            pass.knn = std::move(knn);
+            PointCloud local(n);
+            for (std::size_t i = 0; i < n; ++i) local.setPosition(i, pts[i]);
+            estimateNormals(local, pass.knn, NormalOptions{.k = o.k, .orientation = NormalOrientation::None});
+            pass.normals.resize(n);
+            for (std::size_t i = 0; i < n; ++i) pass.normals[i] = local.normal(i);
+            pass.spacing = localSpacing(pass.knn);
+            report.secondsNormals += since(tn);
+        } else {
+            pass = timedPrepare(all, progress.sub(0.15, 0.4));
+        }
+        progress.throwIfCancelled();
+        runPass(all, std::move(pass), progress.sub(0.4, 0.85));
+    } else {
+        knn = NeighborTable{};
+        std::vector<std::uint32_t> layer[2];
+        for (std::uint32_t i = 0; i < n; ++i) layer[split.layer[i]].push_back(i);
+        report.layerPoints[0] = layer[0].size();
+        report.layerPoints[1] = layer[1].size();
+        // Step 7: triangulate one layer.
+        runPass(layer[0], timedPrepare(layer[0], progress.sub(0.15, 0.3)), progress.sub(0.3, 0.5));
+        progress.throwIfCancelled();
+        // Step 8: its border points join the other layer.
+        const std::vector<std::uint32_t> border = assembly.borderVertices();
+        report.sharedBorderPoints = border.size();
+        shared.assign(n, 0);
+        firstNormal.assign(n, Eigen::Vector3f::Zero());
+        for (std::uint32_t b : border) {
+            shared[b] = 1;
+            firstNormal[b] = assembly.frameNormal(b);
+        }
+        std::vector<std::uint32_t> second = layer[1];
+        second.insert(second.end(), border.begin(), border.end());
+        std::sort(second.begin(), second.end());
+        // Step 9: triangulate it and complete the surface.
+        runPass(second, timedPrepare(second, progress.sub(0.5, 0.65)), progress.sub(0.65, 0.85));
+    }
+    progress.throwIfCancelled();
+    auto tc = Clock::now();
+    report.closedGaps = assembly.closeSmallLoops(o.closeLoopsUpTo, o.closeSeamLoopsUpTo, shared);
+    report.secondsGaps += since(tc);
+    report.byThree = assembly.counts().byThree;
+    report.byTwo = assembly.counts().byTwo;
+    report.byOne = assembly.counts().byOne;
+    report.openGapsTooLong = assembly.counts().loopsTooLong;
+    report.openGapsNotSimple = assembly.counts().loopsNotSimple;
+    report.openGapsNotFitting = assembly.counts().loopsNotFitting;
+
+    IndexedMesh mesh;
+    mesh.triangles = assembly.takeTriangles();
+    if (mesh.triangles.empty())
+        throw InvalidArgument("reconstruction found no surface in " + std::to_string(n) +
+                              " points: they are collinear, too few, or too unevenly spaced for mu = " +
+                              std::to_string(o.mu));
+    // Back to the cloud's own order: vertex i is point i (less the merged duplicates).
+    std::vector<std::uint32_t> original(kept.size());
+    for (std::size_t j = 0; j < kept.size(); ++j) original[j] = order[kept[j]];
+    if (report.duplicatePoints > 0) {
+        std::vector<std::uint32_t> sortedOriginal = original;
+        std::sort(sortedOriginal.begin(), sortedOriginal.end());
+        std::vector<std::uint32_t> compact(cloud.size(), UINT32_MAX);
+        for (std::uint32_t j = 0; j < sortedOriginal.size(); ++j) compact[sortedOriginal[j]] = j;
+        for (auto& o2 : original) o2 = compact[o2];
+        mesh.vertices = cloud.select(sortedOriginal);
+    } else {
+        mesh.vertices = cloud.clone();
+    }
+    for (Triangle& tri : mesh.triangles)
+        for (std::uint32_t& v : tri) v = original[v];
+    mesh.vertices.dropNormals();
+
+    // Orientation: consistent across edges, then outward (towards the heads where known).
+    t = Clock::now();
+    std::vector<Eigen::Vector3f> reference;
+    const PointCloud& v = mesh.vertices;
+    if (v.hasHeads() && std::none_of(v.heads().begin(), v.heads().end(), [](Head h) { return h == Head::Unknown; })) {
+        reference.resize(v.size());
+        for (std::size_t i = 0; i < v.size(); ++i) reference[i] = headViewDirection(v.head(i));
+    }
+    orientOutward(mesh, reference);  // the assembly made the faces consistent
+    computeVertexNormals(mesh);
+    report.secondsOrientation = since(t);
+    report.triangles = mesh.triangles.size();
+    report.secondsTotal = since(t0);
+    progress.report(1.0, "reconstruction");
+    if (reportOut) *reportOut = report;
+    return mesh;
+}
+
+}  // namespace lithoscan

@@ -1,0 +1,497 @@
+#include "reconstruction/triangle_assembly.h"
+
+#include "mesh/orientation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <unordered_map>
+
+#include <Eigen/Geometry>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+namespace lithoscan {
+namespace {
+
+constexpr float kTwoPi = 2.f * std::numbers::pi_v<float>;
+
+struct Proposal {
+    Triangle t;  // sorted vertex ids
+    bool operator<(const Proposal& o) const noexcept { return t < o.t; }
+    bool operator==(const Proposal& o) const noexcept { return t == o.t; }
+};
+
+Triangle sorted(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    if (a > b) std::swap(a, b);
+    if (b > c) std::swap(b, c);
+    if (a > b) std::swap(a, b);
+    return {a, b, c};
+}
+
+float longestEdge(std::span<const Eigen::Vector3f> p, const Triangle& t) {
+    return std::sqrt(std::max({(p[t[0]] - p[t[1]]).squaredNorm(), (p[t[1]] - p[t[2]]).squaredNorm(),
+                               (p[t[2]] - p[t[0]]).squaredNorm()}));
+}
+
+}  // namespace
+
+TriangleAssembly::TriangleAssembly(std::span<const Eigen::Vector3f> points, std::vector<Eigen::Vector3f> frameNormals)
+    : points_(points), frame_(std::move(frameNormals)), vertexFaces_(points.size()) {}
+
+std::size_t TriangleAssembly::edgeFaces(std::uint32_t a, std::uint32_t b) const {
+    std::size_t n = 0;
+    for (std::uint32_t f : vertexFaces_[a]) {
+        const Triangle& t = faces_[f];
+        n += (t[0] == b || t[1] == b || t[2] == b) ? 1 : 0;
+    }
+    return n;
+}
+
+bool TriangleAssembly::sectorFree(std::uint32_t p, std::uint32_t a, std::uint32_t b) const {
+    if (vertexFaces_[p].empty()) return true;
+    Eigen::Vector3f u, v;
+    tangentBasis(frame_[p], u, v);
+    const Eigen::Vector3f o = points_[p];
+    auto angle = [&](std::uint32_t q) {
+        const Eigen::Vector3f d = points_[q] - o;
+        return std::atan2(d.dot(v), d.dot(u));
+    };
+    // The arc (start, length) of the corner at p, the shorter way round.
+    auto arc = [&](std::uint32_t x, std::uint32_t y, float& start, float& length) {
+        const float ax = angle(x), ay = angle(y);
+        length = ay - ax;
+        if (length < 0) length += kTwoPi;
+        start = ax;
+        if (length > std::numbers::pi_v<float>) {
+            start = ay;
+            length = kTwoPi - length;
+        }
+    };
+    float s1, l1;
+    arc(a, b, s1, l1);
+    constexpr float eps = 1e-5f;
+    for (std::uint32_t f : vertexFaces_[p]) {
+        const Triangle& t = faces_[f];
+        std::uint32_t c = UINT32_MAX, d = UINT32_MAX;
+        for (std::uint32_t w : t) {
+            if (w == p) continue;
+            (c == UINT32_MAX ? c : d) = w;
+        }
+        float s2, l2;
+        arc(c, d, s2, l2);
+        float delta = s2 - s1;
+        if (delta < 0) delta += kTwoPi;
+        if (delta < l1 - eps || delta > kTwoPi - l2 + eps) return false;
+    }
+    return true;
+}
+
+bool TriangleAssembly::fits(const Triangle& t, bool checkSectors) const {
+    for (int k = 0; k < 3; ++k)
+        if (edgeFaces(t[k], t[(k + 1) % 3]) >= 2) return false;
+    const Triangle key = sorted(t[0], t[1], t[2]);
+    for (std::uint32_t f : vertexFaces_[t[0]])
+        if (sorted(faces_[f][0], faces_[f][1], faces_[f][2]) == key) return false;
+    if (!checkSectors) return true;
+    // The triangle must turn the same way about the frames of all three vertices (frames are
+    // unsigned, so compare each pair after aligning them): a sliver whose corners disagree
+    // would fold the surface.
+    const Eigen::Vector3f nt = (points_[t[1]] - points_[t[0]]).cross(points_[t[2]] - points_[t[0]]);
+    for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3f& fa = frame_[t[k]];
+        const Eigen::Vector3f& fb = frame_[t[(k + 1) % 3]];
+        if (nt.dot(fa) * nt.dot(fb) * fa.dot(fb) < 0.f) return false;
+    }
+    return sectorFree(t[0], t[1], t[2]) && sectorFree(t[1], t[2], t[0]) && sectorFree(t[2], t[0], t[1]);
+}
+
+void TriangleAssembly::insert(const Triangle& t) {
+    const auto id = static_cast<std::uint32_t>(faces_.size());
+    faces_.push_back(t);
+    facePass_.push_back(pass_);
+    for (std::uint32_t v : t) vertexFaces_[v].push_back(id);
+}
+
+void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uint32_t> toGlobal,
+                               std::span<const float> maxEdge, std::span<const std::uint8_t> shared) {
+    ++pass_;
+    const std::size_t n = rings.pointCount();
+    auto allShared = [&](const Triangle& t) {
+        return !shared.empty() && shared[t[0]] && shared[t[1]] && shared[t[2]];
+    };
+    // Gather every vertex's proposals in block order (deterministic), then count agreement.
+    const std::size_t block = 8192;
+    const std::size_t blocks = (n + block - 1) / block;
+    std::vector<std::vector<Proposal>> parts(blocks);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+        for (std::size_t blk = r.begin(); blk != r.end(); ++blk) {
+            auto& out = parts[blk];
+            for (std::size_t i = blk * block, end = std::min(n, i + block); i < end; ++i) {
+                const auto ring = rings.ring(i);
+                const auto open = rings.open(i);
+                for (std::size_t j = 0; j < ring.size(); ++j) {
+                    if (open[j]) continue;
+                    out.push_back({sorted(toGlobal[i], toGlobal[ring[j]], toGlobal[ring[(j + 1) % ring.size()]])});
+                }
+            }
+        }
+    });
+    std::vector<Proposal> all;
+    std::size_t total = 0;
+    for (const auto& p : parts) total += p.size();
+    all.reserve(total);
+    for (auto& p : parts) {
+        all.insert(all.end(), p.begin(), p.end());
+        std::vector<Proposal>().swap(p);
+    }
+    counts_.proposed += all.size();
+    tbb::parallel_sort(all.begin(), all.end());
+
+    std::vector<std::uint8_t> touched(vertexFaces_.size(), 0);
+    for (std::size_t v = 0; v < vertexFaces_.size(); ++v) touched[v] = vertexFaces_[v].empty() ? 0 : 1;
+    struct Voted {
+        Triangle t;
+        std::uint8_t votes;
+        float longest;
+    };
+    std::vector<Voted> two, one;
+    for (std::size_t i = 0; i < all.size();) {
+        std::size_t j = i + 1;
+        while (j < all.size() && all[j] == all[i]) ++j;
+        const Triangle& t = all[i].t;
+        const std::size_t votes = j - i;
+        if (allShared(t)) {
+            ++counts_.rejected;
+        } else if (votes >= 3) {
+            // Consecutive in all three rings: no two such triangles overlap at a vertex or
+            // share an edge with a third, so only vertices that an earlier pass gave faces
+            // need the test.
+            const bool earlier = touched[t[0]] || touched[t[1]] || touched[t[2]];
+            if (!earlier || fits(t)) {
+                insert(t);
+                ++counts_.byThree;
+            } else {
+                ++counts_.rejected;
+            }
+        } else if (votes == 2) {
+            two.push_back({t, 2, longestEdge(points_, t)});
+        } else {
+            one.push_back({t, 1, longestEdge(points_, t)});
+        }
+        i = j;
+    }
+    std::vector<Proposal>().swap(all);
+    auto byShortest = [](const Voted& a, const Voted& b) {
+        return a.longest != b.longest ? a.longest < b.longest : a.t < b.t;
+    };
+    std::sort(two.begin(), two.end(), byShortest);
+    for (const Voted& c : two) {
+        if (fits(c.t)) {
+            insert(c.t);
+            ++counts_.byTwo;
+        } else {
+            ++counts_.rejected;
+        }
+    }
+    std::sort(one.begin(), one.end(), byShortest);
+    for (const Voted& c : one) {
+        const float limit = std::min({maxEdge[c.t[0]], maxEdge[c.t[1]], maxEdge[c.t[2]]});
+        if (c.longest <= limit && fits(c.t)) {
+            insert(c.t);
+            ++counts_.byOne;
+        } else {
+            ++counts_.rejected;
+        }
+    }
+}
+
+std::vector<std::uint32_t> TriangleAssembly::borderVertices() const {
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t v = 0; v < vertexFaces_.size(); ++v) {
+        bool border = false;
+        for (std::uint32_t f : vertexFaces_[v]) {
+            for (std::uint32_t w : faces_[f])
+                if (w != v && edgeFaces(v, w) == 1) border = true;
+            if (border) break;
+        }
+        if (border) out.push_back(v);
+    }
+    return out;
+}
+
+std::vector<std::uint32_t> TriangleAssembly::tinyComponents() const {
+    // Islands of a few faces beside a large surface: points that one layer or ring took
+    // differently from their neighbours, left floating in a gap they would otherwise close.
+    constexpr std::size_t kIslandFaces = 24;
+    std::vector<std::uint32_t> parent(vertexFaces_.size());
+    for (std::uint32_t v = 0; v < parent.size(); ++v) parent[v] = v;
+    auto find = [&](std::uint32_t a) {
+        while (parent[a] != a) a = parent[a] = parent[parent[a]];
+        return a;
+    };
+    for (const Triangle& t : faces_) {
+        parent[find(t[0])] = find(t[1]);
+        parent[find(t[1])] = find(t[2]);
+    }
+    std::unordered_map<std::uint32_t, std::size_t> size;
+    for (const Triangle& t : faces_) ++size[find(t[0])];
+    std::size_t largest = 0;
+    for (const auto& [root, count] : size) largest = std::max(largest, count);
+    std::vector<std::uint32_t> out;
+    if (largest < 100 * kIslandFaces) return out;
+    for (std::uint32_t f = 0; f < faces_.size(); ++f)
+        if (size[find(faces_[f][0])] < kIslandFaces) out.push_back(f);
+    return out;
+}
+
+void TriangleAssembly::removeFaces(const std::vector<std::uint32_t>& ascending) {
+    counts_.foldedFacesRemoved += ascending.size();
+    std::size_t out = 0, next = 0;
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+        if (next < ascending.size() && ascending[next] == f) {
+            ++next;
+            continue;
+        }
+        faces_[out] = faces_[f];
+        facePass_[out] = facePass_[f];
+        ++out;
+    }
+    faces_.resize(out);
+    facePass_.resize(out);
+    for (auto& list : vertexFaces_) list.clear();
+    for (std::uint32_t f = 0; f < faces_.size(); ++f)
+        for (std::uint32_t v : faces_[f]) vertexFaces_[v].push_back(f);
+}
+
+std::int64_t TriangleAssembly::faceWith(std::uint32_t a, std::uint32_t b) const {
+    for (std::uint32_t f : vertexFaces_[a]) {
+        const Triangle& t = faces_[f];
+        for (int k = 0; k < 3; ++k)
+            if (t[k] == a && t[(k + 1) % 3] == b) return f;
+    }
+    return -1;
+}
+
+std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t seamMaxEdges,
+                                              std::span<const std::uint8_t> seam) {
+    ++pass_;
+    // Orient the faces consistently first: then every gap is bounded by directed half-edges
+    // that no face uses, and where two gaps touch at one vertex, walking round that vertex's
+    // fan tells which half-edge continues which gap. Two faces that run the same half-edge
+    // cannot both be right (the surface folds there): both go, and the gap they leave is
+    // closed like any other.
+    OrientationReport oriented = makeOrientationConsistent(faces_);
+    std::vector<std::uint32_t> drop = oriented.conflictingFaces;
+    const std::vector<std::uint32_t> islands = tinyComponents();
+    drop.insert(drop.end(), islands.begin(), islands.end());
+    std::sort(drop.begin(), drop.end());
+    drop.erase(std::unique(drop.begin(), drop.end()), drop.end());
+    if (!drop.empty()) {
+        removeFaces(drop);
+        oriented = makeOrientationConsistent(faces_);
+    }
+    if (maxEdges < 3) return 0;
+    // Rounds: a gap that cannot be closed because faces elsewhere already use the edges its
+    // patch needs (a knot of faces at the seam of two layers, say) loses those faces, and the
+    // larger gap is tried again.
+    std::size_t closed = 0;
+    for (int round = 0; round < 3; ++round) {
+        blockers_.clear();
+        counts_.loopsTooLong = counts_.loopsNotSimple = counts_.loopsNotFitting = 0;
+        closed += closeGaps(oriented.borderHalfEdges, maxEdges, seamMaxEdges, seam);
+        if (blockers_.empty()) break;
+        std::sort(blockers_.begin(), blockers_.end());
+        blockers_.erase(std::unique(blockers_.begin(), blockers_.end()), blockers_.end());
+        removeFaces(blockers_);
+        oriented = makeOrientationConsistent(faces_);
+    }
+    return closed;
+}
+
+std::size_t TriangleAssembly::closeGaps(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& gapEdges,
+                                        std::size_t maxEdges, std::size_t seamMaxEdges,
+                                        std::span<const std::uint8_t> seam) {
+    const std::size_t longest = std::max(maxEdges, seam.empty() ? 0 : seamMaxEdges);
+    // The half-edge of the gap that follows p -> q: rotate about q through the faces.
+    auto nextGapVertex = [&](std::uint32_t p, std::uint32_t q) -> std::int64_t {
+        std::int64_t f = faceWith(q, p);
+        if (f < 0) return -1;
+        for (std::size_t guard = 0; guard <= vertexFaces_[q].size(); ++guard) {
+            const Triangle& t = faces_[f];
+            std::uint32_t x = 0;
+            for (int k = 0; k < 3; ++k)
+                if (t[k] == q) x = t[(k + 2) % 3];  // the face runs q -> p -> x -> q
+            const std::int64_t g = faceWith(q, x);
+            if (g < 0) return x;
+            f = g;
+        }
+        return -1;
+    };
+    // gapEdges are sorted: a deterministic order.
+    std::unordered_map<std::uint64_t, char> used;
+    auto key = [](std::uint32_t a, std::uint32_t b) { return (static_cast<std::uint64_t>(a) << 32) | b; };
+    std::size_t closed = 0;
+    std::vector<std::uint32_t> loop;
+    for (const auto& [s0, s1] : gapEdges) {
+        if (used[key(s0, s1)]) continue;
+        loop.assign({s0});
+        used[key(s0, s1)] = 1;
+        std::uint32_t p = s0, q = s1;
+        bool ok = true;
+        while (q != s0) {
+            if (loop.size() > longest) {
+                ok = false;
+                break;
+            }
+            loop.push_back(q);
+            const std::int64_t w = nextGapVertex(p, q);
+            if (w < 0) {
+                ok = false;
+                break;
+            }
+            if (used[key(q, static_cast<std::uint32_t>(w))]) {
+                ok = false;  // a gap already walked from another of its edges (too long, say)
+                loop.clear();
+                break;
+            }
+            used[key(q, static_cast<std::uint32_t>(w))] = 1;
+            p = q;
+            q = static_cast<std::uint32_t>(w);
+        }
+        const bool onSeam = !seam.empty() && std::any_of(loop.begin(), loop.end(), [&](std::uint32_t v) { return seam[v] != 0; });
+        if (ok && !onSeam && loop.size() > maxEdges) ok = false;
+        if (!ok || loop.size() < 3) {
+            if (loop.size() > maxEdges) ++counts_.loopsTooLong;
+            else if (!loop.empty()) ++counts_.loopsNotSimple;
+            continue;
+        }
+        // A gap that touches itself at a vertex (two fans meet there) is split at that vertex
+        // into simple loops, each closed on its own.
+        std::vector<std::vector<std::uint32_t>> pieces;
+        splitAtRepeats(loop, pieces);
+        for (const auto& piece : pieces) {
+            if (piece.size() < 3) continue;
+            if (closeLoop(piece)) ++closed;
+        }
+    }
+    return closed;
+}
+
+bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
+    // Minimum-area triangulation of the loop by dynamic programming (Barequet and Sharir
+    // 1995): exact for loops this small, and needs no projection, so it also closes
+    // loops that wrap around a sharp margin.
+    const std::size_t m = loop.size();
+    // Diagonals that are edges already would get a third face.
+    auto allowed = [&](std::size_t i, std::size_t j) {
+        return j == i + 1 || (i == 0 && j == m - 1) || edgeFaces(loop[i], loop[j]) == 0;
+    };
+    std::vector<float> cost(m * m, 0.f);
+    std::vector<std::uint32_t> split(m * m, 0);
+    // A patch face on a loop edge must not fold back onto the face on the other side of that
+    // edge (min-area alone would allow it on a loop that is not flat).
+    auto foldsAt = [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector3f& n) {
+        const std::int64_t f = faceWith(b, a);
+        if (f < 0) return false;
+        const Triangle& t = faces_[f];
+        const Eigen::Vector3f m = (points_[t[1]] - points_[t[0]]).cross(points_[t[2]] - points_[t[0]]);
+        return n.dot(m) < -0.5f * n.norm() * m.norm();  // more than 120 degrees of turn
+    };
+    auto area = [&](std::size_t i, std::size_t j, std::size_t k) {
+        const Eigen::Vector3f n = (points_[loop[j]] - points_[loop[i]]).cross(points_[loop[k]] - points_[loop[i]]);
+        float cost = 0.5f * n.norm();
+        const bool fold = (j == i + 1 && foldsAt(loop[i], loop[j], n)) || (k == j + 1 && foldsAt(loop[j], loop[k], n)) ||
+                          (i == 0 && k == m - 1 && foldsAt(loop[k], loop[i], n));
+        if (fold) cost += 1e6f;  // only when nothing else closes the loop
+        return cost;
+    };
+    for (std::size_t len = 2; len < m; ++len)
+        for (std::size_t i = 0; i + len < m; ++i) {
+            const std::size_t j = i + len;
+            float best = std::numeric_limits<float>::max();
+            for (std::size_t k = i + 1; k < j; ++k) {
+                if (!allowed(i, k) || !allowed(k, j)) continue;
+                const float c = cost[i * m + k] + cost[k * m + j] + area(i, k, j);
+                if (c < best) {
+                    best = c;
+                    split[i * m + j] = static_cast<std::uint32_t>(k);
+                }
+            }
+            cost[i * m + j] = best;
+        }
+    if (cost[m - 1] == std::numeric_limits<float>::max()) {
+        // Every triangulation needs a diagonal that is an edge already: those edges' faces
+        // block the gap.
+        for (std::size_t i = 0; i < m; ++i)
+            for (std::size_t j = i + 2; j < m; ++j) {
+                if (i == 0 && j == m - 1) continue;
+                for (std::uint32_t f : vertexFaces_[loop[i]]) {
+                    const Triangle& t = faces_[f];
+                    if (std::find(t.begin(), t.end(), loop[j]) != t.end()) blockers_.push_back(f);
+                }
+            }
+        ++counts_.loopsNotFitting;
+        return false;
+    }
+    std::vector<Triangle> patch;
+    std::vector<std::pair<std::size_t, std::size_t>> stack{{0, m - 1}};
+    while (!stack.empty()) {
+        const auto [i, j] = stack.back();
+        stack.pop_back();
+        if (j < i + 2) continue;
+        const std::size_t k = split[i * m + j];
+        patch.push_back({loop[i], loop[k], loop[j]});  // runs the loop's half-edges
+        stack.emplace_back(i, k);
+        stack.emplace_back(k, j);
+    }
+    // All or nothing: a patch that would break the surface is left open. Sectors are not
+    // compared: the patch lies inside a simple loop, and the loop's vertices may carry
+    // faces of two layers whose frames disagree.
+    std::size_t inserted = 0;
+    for (const Triangle& t : patch) {
+        if (!fits(t, false)) {
+            // An existing face on the same three vertices (a folded pair) blocks it.
+            const Triangle key = sorted(t[0], t[1], t[2]);
+            for (std::uint32_t f : vertexFaces_[t[0]])
+                if (sorted(faces_[f][0], faces_[f][1], faces_[f][2]) == key) blockers_.push_back(f);
+            break;
+        }
+        insert(t);
+        ++inserted;
+    }
+    if (inserted != patch.size()) {
+        for (std::size_t i = 0; i < inserted; ++i) {
+            const Triangle t = faces_.back();
+            for (std::uint32_t w : t) vertexFaces_[w].pop_back();
+            faces_.pop_back();
+            facePass_.pop_back();
+        }
+        ++counts_.loopsNotFitting;
+        return false;
+    }
+    ++counts_.loopsClosed;
+    return true;
+}
+
+void TriangleAssembly::splitAtRepeats(const std::vector<std::uint32_t>& walk,
+                                      std::vector<std::vector<std::uint32_t>>& pieces) {
+    // Cut out the innermost repeat first: a stack of the walk so far, and a piece each time a
+    // vertex comes round again.
+    std::vector<std::uint32_t> stack;
+    for (std::uint32_t v : walk) {
+        auto it = std::find(stack.begin(), stack.end(), v);
+        if (it != stack.end()) {
+            pieces.emplace_back(it, stack.end());
+            stack.erase(it + 1, stack.end());
+        } else {
+            stack.push_back(v);
+        }
+    }
+    pieces.push_back(std::move(stack));
+}
+
+
+}  // namespace lithoscan

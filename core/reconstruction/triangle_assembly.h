@@ -1,0 +1,84 @@
+// Step (6) of Gopi's method (seed paper section II): the final triangles from the Delaunay
+// neighbour rings. A triangle (p, a, b) is proposed by p when a and b are consecutive in p's
+// ring; one proposed by all three of its vertices is Gopi's consistent triangle and is taken.
+// Where noise or near-cocircular samples make the rings disagree, triangles proposed by two
+// vertices, then by one, are added greedily if they fit: each edge keeps at most two faces and
+// no vertex gets two faces whose angular sectors overlap about its normal, so the surface stays
+// manifold and unfolded, and a region without samples (no proposals) stays open.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mesh/indexed_mesh.h"
+#include "reconstruction/local_delaunay.h"
+
+namespace lithoscan {
+
+class TriangleAssembly {
+public:
+    // `points` must outlive the assembly. `frameNormals` are the unsigned normals about which
+    // each vertex's sectors are measured.
+    TriangleAssembly(std::span<const Eigen::Vector3f> points, std::vector<Eigen::Vector3f> frameNormals);
+
+    // Proposals of one pass. `rings` are in the pass's own indices; toGlobal maps them to
+    // point indices. `maxEdge[i]` (global) bounds the edges a one-vote triangle may have.
+    // `shared[i]` (global, optional) marks points an earlier pass already surrounds; a
+    // triangle of shared points only is left to that pass.
+    void addPass(const LocalRings& rings, std::span<const std::uint32_t> toGlobal, std::span<const float> maxEdge,
+                 std::span<const std::uint8_t> shared = {});
+
+    // Sets the normal about which a vertex's sectors are measured in the coming pass.
+    void setFrameNormal(std::uint32_t v, const Eigen::Vector3f& n) { frame_[v] = n; }
+    const Eigen::Vector3f& frameNormal(std::uint32_t v) const { return frame_[v]; }
+
+    // Vertices on an edge with a single face.
+    std::vector<std::uint32_t> borderVertices() const;
+
+    // Orients the faces consistently (removing faces that fold the surface), then closes the
+    // gaps of at most maxEdges edges (the small gaps that ring disagreement leaves, not the
+    // regions the scanner never saw; 0 closes none). Returns how many gaps it closed.
+    // A gap with a vertex marked in `seam` (the border points two layers share) may have up
+    // to seamMaxEdges edges: there the layers' borders run side by side along the margin and
+    // leave long, narrow gaps that are no unscanned region.
+    std::size_t closeSmallLoops(std::size_t maxEdges, std::size_t seamMaxEdges = 0,
+                                std::span<const std::uint8_t> seam = {});
+
+    std::size_t triangleCount() const noexcept { return faces_.size(); }
+    // Faces as unordered triples until closeSmallLoops, consistently oriented after it.
+    std::vector<Triangle> takeTriangles() { return std::move(faces_); }
+
+    struct Counts {
+        std::size_t proposed = 0, byThree = 0, byTwo = 0, byOne = 0, rejected = 0;
+        std::size_t foldedFacesRemoved = 0;
+        std::size_t loopsClosed = 0, loopsTooLong = 0, loopsNotSimple = 0, loopsNotFitting = 0;
+    };
+    const Counts& counts() const noexcept { return counts_; }
+
+private:
+    bool fits(const Triangle& t, bool checkSectors = true) const;
+    bool sectorFree(std::uint32_t p, std::uint32_t a, std::uint32_t b) const;
+    std::size_t edgeFaces(std::uint32_t a, std::uint32_t b) const;
+    void removeFaces(const std::vector<std::uint32_t>& ascending);
+    std::vector<std::uint32_t> tinyComponents() const;
+    std::size_t closeGaps(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& gapEdges, std::size_t maxEdges,
+                          std::size_t seamMaxEdges, std::span<const std::uint8_t> seam);
+    bool closeLoop(const std::vector<std::uint32_t>& loop);
+    static void splitAtRepeats(const std::vector<std::uint32_t>& walk, std::vector<std::vector<std::uint32_t>>& pieces);
+    std::int64_t faceWith(std::uint32_t a, std::uint32_t b) const;  // the face that runs a -> b, or -1
+    void insert(const Triangle& t);
+
+    std::span<const Eigen::Vector3f> points_;
+    std::vector<Eigen::Vector3f> frame_;
+    std::vector<Triangle> faces_;
+    std::vector<std::uint8_t> facePass_;
+    std::vector<std::uint32_t> blockers_;  // faces in the way of a gap's patch (closeLoop)
+    std::uint8_t pass_ = 0;
+    std::vector<std::vector<std::uint32_t>> vertexFaces_;
+    Counts counts_;
+};
+
+}  // namespace lithoscan

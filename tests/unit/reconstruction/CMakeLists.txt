@@ -1,0 +1,1 @@
+lithoscan_unit_test(test_reconstruction SOURCES test_reconstruct_shapes.cpp LIBS lithoscan_reconstruction)
