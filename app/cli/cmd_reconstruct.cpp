@@ -1,0 +1,94 @@
+// lithoscan-cli reconstruct IN -o OUT: Gopi's triangulation with the paper's layer slicing
+// (core/reconstruction), on points from any format of core/io.
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include "cli/command.h"
+#include "cli/json_stats.h"
+#include "io/mesh_io.h"
+#include "mesh/mesh_stats.h"
+#include "reconstruction/reconstruction.h"
+
+namespace lithoscan::cli {
+
+void addReconstructCommand(CLI::App& root) {
+    struct Options {
+        std::string in, out, layers = "auto";
+        std::size_t k = ReconstructionOptions{}.k;
+        float mu = ReconstructionOptions{}.mu;
+        int threads = 0;
+        bool json = false;
+    };
+    auto opt = std::make_shared<Options>();
+    CLI::App* cmd = root.add_subcommand("reconstruct", "Triangulate a point cloud (Gopi's method with layers for sharp edges)");
+    cmd->add_option("IN", opt->in, "Points, or a mesh whose vertices are taken as points")->required()->check(CLI::ExistingFile);
+    cmd->add_option("-o,--output", opt->out, "Mesh file to write; its extension picks the format")->required();
+    cmd->add_option("--layers", opt->layers, "Separate the two sides of sharp blades: auto, on or off")
+        ->check(CLI::IsMember({"auto", "on", "off"}))
+        ->capture_default_str();
+    cmd->add_option("--k", opt->k, "Neighbours searched per point")->check(CLI::Range(4, 64))->capture_default_str();
+    cmd->add_option("--mu", opt->mu, "Sphere of influence radius, in units of the local spacing")
+        ->check(CLI::Range(1.1, 10.0))
+        ->capture_default_str();
+    cmd->add_option("--threads", opt->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 256));
+    cmd->add_flag("--json", opt->json, "Print points, triangles, seconds per stage and topology as JSON");
+    cmd->callback([opt] {
+        std::unique_ptr<tbb::global_control> limit;
+        if (opt->threads > 0)
+            limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                          static_cast<std::size_t>(opt->threads));
+        ReconstructionOptions o;
+        o.k = opt->k;
+        o.mu = opt->mu;
+        o.layers = opt->layers == "on" ? LayerMode::On : opt->layers == "off" ? LayerMode::Off : LayerMode::Automatic;
+        const PointCloud cloud = readPointCloud(opt->in);
+        ReconstructionReport r;
+        const IndexedMesh mesh = reconstruct(cloud, o, {}, &r);
+        writeMesh(opt->out, mesh);
+        const MeshStats s = computeMeshStats(mesh);
+        if (opt->json) {
+            nlohmann::json j = {
+                {"input", opt->in},
+                {"output", opt->out},
+                {"points", r.inputPoints},
+                {"points_used", r.usedPoints},
+                {"duplicate_points", r.duplicatePoints},
+                {"triangles", r.triangles},
+                {"mean_spacing_mm", r.meanSpacing},
+                {"layers", {{"used", r.layersUsed},
+                            {"points", {r.layerPoints[0], r.layerPoints[1]}},
+                            {"shared_border_points", r.sharedBorderPoints},
+                            {"median_margin_angle_deg", r.medianMarginAngleDegrees},
+                            {"sharp_margin_fraction", r.sharpMarginFraction}}},
+                {"triangles_by_agreement", {{"three", r.byThree}, {"two", r.byTwo}, {"one", r.byOne}}},
+                {"gaps", {{"closed", r.closedGaps},
+                          {"left_open_too_long", r.openGapsTooLong},
+                          {"left_open_not_simple", r.openGapsNotSimple},
+                          {"left_open_not_fitting", r.openGapsNotFitting}}},
+                {"seconds", {{"neighbours", r.secondsNeighbours},
+                             {"normals", r.secondsNormals},
+                             {"layers", r.secondsLayers},
+                             {"rings", r.secondsRings},
+                             {"assembly", r.secondsAssembly},
+                             {"gaps", r.secondsGaps},
+                             {"orientation", r.secondsOrientation},
+                             {"total", r.secondsTotal}}},
+                {"topology", statsToJson(s)},
+            };
+            std::cout << j.dump(2) << "\n";
+            return;
+        }
+        std::cout << "wrote " << opt->out << ": " << r.triangles << " triangles from " << r.usedPoints << " points"
+                  << (r.layersUsed ? " (two layers)" : "") << " in " << std::fixed << std::setprecision(2)
+                  << r.secondsTotal << " s; " << s.boundaryLoops << " open boundary loop"
+                  << (s.boundaryLoops == 1 ? "" : "s") << ", " << s.nonManifoldEdges << " non-manifold edges\n";
+    });
+}
+
+}  // namespace lithoscan::cli

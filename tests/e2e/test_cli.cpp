@@ -1,0 +1,144 @@
+// lithoscan-cli as a user meets it: exit codes, help, and the commands' effects on files.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "e2e/run_command.h"
+#include "io/mesh_io.h"
+#include "test_support.h"
+
+using namespace lithoscan;
+using lithoscan::test::runCommand;
+
+namespace {
+
+test::CommandResult cli(const std::string& args, const test::ScratchDir& dir) {
+    return runCommand(LITHOSCAN_CLI, args, dir.path());
+}
+
+// A unit cube with one face (two triangles) missing: one hole of four edges.
+IndexedMesh openCube() {
+    IndexedMesh m;
+    for (int i = 0; i < 8; ++i) m.vertices.addPoint({float(i & 1), float((i >> 1) & 1), float((i >> 2) & 1)});
+    m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                   {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}};  // the +x face (1,3,5,7) is open
+    m.faceLabels = {1, 1, 2, 2, 3, 3, 4, 4, 5, 5};
+    return m;
+}
+
+}  // namespace
+
+TEST(Cli, NoCommandIsAUsageError) {
+    test::ScratchDir dir;
+    const auto r = cli("", dir);
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("lithoscan-cli"), std::string::npos);
+}
+
+TEST(Cli, UnknownOptionIsAUsageError) {
+    test::ScratchDir dir;
+    writeMesh(dir / "cube.ply", openCube());
+    const auto r = cli("stats --frobnicate '" + (dir / "cube.ply").string() + "'", dir);
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("frobnicate"), std::string::npos);
+}
+
+TEST(Cli, VersionAndHelp) {
+    test::ScratchDir dir;
+    auto r = cli("--version", dir);
+    EXPECT_EQ(r.exitCode, 0);
+    EXPECT_NE(r.out.find("lithoscan-cli 0."), std::string::npos);
+    r = cli("--help", dir);
+    EXPECT_EQ(r.exitCode, 0);
+    for (const char* name : {"convert", "stats", "synth", "synth-board", "reconstruct", "demo"})
+        EXPECT_NE(r.out.find(name), std::string::npos) << name;
+}
+
+TEST(Cli, HelpForEveryCommand) {
+    test::ScratchDir dir;
+    for (const std::string name : {"convert", "stats", "synth", "synth-board", "reconstruct", "demo"}) {
+        auto r = cli("help " + name, dir);
+        EXPECT_EQ(r.exitCode, 0) << name;
+        EXPECT_NE(r.out.find(name), std::string::npos) << name;
+        r = cli(name + " --help", dir);
+        EXPECT_EQ(r.exitCode, 0) << name;
+        EXPECT_NE(r.out.find("Usage"), std::string::npos) << name;
+    }
+    const auto r = cli("help nosuchcommand", dir);
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("nosuchcommand"), std::string::npos);
+}
+
+TEST(Cli, StatsCountsAnOpenMesh) {
+    test::ScratchDir dir;
+    writeMesh(dir / "cube.ply", openCube());
+    const auto r = cli("stats --json '" + (dir / "cube.ply").string() + "'", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["vertices"], 8);
+    EXPECT_EQ(j["faces"], 10);
+    EXPECT_EQ(j["edges"], 17);  // 12 cube edges + 5 diagonals
+    EXPECT_EQ(j["boundary_edges"], 4);
+    EXPECT_EQ(j["boundary_loops"], 1);
+    EXPECT_EQ(j["non_manifold_edges"], 0);
+    EXPECT_EQ(j["inconsistent_edges"], 0);
+    EXPECT_EQ(j["closed"], false);
+    EXPECT_TRUE(j["volume_mm3"].is_null());
+    EXPECT_NEAR(j["area_mm2"].get<double>(), 5.0, 1e-6);
+}
+
+TEST(Cli, StatsTableIsReadable) {
+    test::ScratchDir dir;
+    writeMesh(dir / "cube.obj", openCube());
+    const auto r = cli("stats '" + (dir / "cube.obj").string() + "'", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("boundary loops        1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("not closed"), std::string::npos);
+}
+
+TEST(Cli, ConvertKeepsFacesAndLabels) {
+    test::ScratchDir dir;
+    writeMesh(dir / "cube.ply", openCube());
+    const auto r = cli("convert '" + (dir / "cube.ply").string() + "' '" + (dir / "cube.off").string() + "'", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("10 faces"), std::string::npos);
+    const IndexedMesh back = readMesh(dir / "cube.off");
+    EXPECT_EQ(back.triangles.size(), 10u);
+    const auto r2 = cli("convert --ascii '" + (dir / "cube.ply").string() + "' '" + (dir / "copy.ply").string() + "'", dir);
+    ASSERT_EQ(r2.exitCode, 0) << r2.err;
+    EXPECT_EQ(readMesh(dir / "copy.ply").faceLabels, openCube().faceLabels);
+}
+
+TEST(Cli, ConvertMeshToPointsWritesVertices) {
+    test::ScratchDir dir;
+    writeMesh(dir / "cube.stl", openCube());
+    const auto r = cli("convert '" + (dir / "cube.stl").string() + "' '" + (dir / "cube.xyz").string() + "'", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(readPointCloud(dir / "cube.xyz").size(), 8u);
+}
+
+TEST(Cli, DamagedInputIsARuntimeErrorThatNamesTheFile) {
+    test::ScratchDir dir;
+    {
+        std::ofstream f(dir / "bad.ply");
+        f << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n"
+             "0 0 0\n1 1\n";
+    }
+    const auto r = cli("stats '" + (dir / "bad.ply").string() + "'", dir);
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("bad.ply"), std::string::npos) << r.err;
+}
+
+TEST(Cli, MissingInputAndUnknownFormat) {
+    test::ScratchDir dir;
+    auto r = cli("stats '" + (dir / "nothere.ply").string() + "'", dir);
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("nothere.ply"), std::string::npos);
+    writeMesh(dir / "cube.ply", openCube());
+    r = cli("convert '" + (dir / "cube.ply").string() + "' '" + (dir / "cube.docx").string() + "'", dir);
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("cube.docx"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "cube.docx"));
+}
