@@ -1,0 +1,30 @@
+# benchmarks: print figures and the ratio to their anchor; never pass/fail on time
+# They are plain executables, not ctest tests: run them by hand on a quiet machine.
+if(TARGET benchmark::benchmark)
+  add_executable(bench_ply_io bench_ply_io.cpp)
+  target_link_libraries(bench_ply_io PRIVATE lithoscan_io benchmark::benchmark)
+  lithoscan_warnings(bench_ply_io)
+endif()
+
+# Surface reconstruction (issue 3): Lithoscan against PCL's greedy projection and the seed
+# paper's Table 1. A plain main(): every step is measured in a forked child for its own peak
+# memory, which Google Benchmark's in-process loop cannot give.
+add_executable(bench_reconstruction
+  bench_reconstruction.cpp
+  bench_support_child.cpp
+  bench_support_table.cpp)
+target_link_libraries(bench_reconstruction PRIVATE lithoscan_reconstruction lithoscan_synthetic lithoscan_mesh TBB::tbb)
+lithoscan_warnings(bench_reconstruction)
+if(LITHOSCAN_BENCH_PCL)
+  find_package(PCL 1.13 REQUIRED COMPONENTS common io search features surface kdtree)
+  target_sources(bench_reconstruction PRIVATE bench_reconstruction_pcl_support.cpp)
+  target_compile_definitions(bench_reconstruction PRIVATE LITHOSCAN_WITH_PCL)
+  # PCL's imported targets (pcl_features, pcl_surface, pcl_io) carry VTK::GUISupportQt, which is
+  # built for Qt 5: linking them would put libQt5 into the executable (DESIGN.md section 4).
+  # The benchmark uses none of PCL's VTK parts, so it links the libraries' files, whose own
+  # dependencies are resolved by the loader, and takes only the include directories.
+  target_include_directories(bench_reconstruction SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(bench_reconstruction PRIVATE
+    ${PCL_COMMON_LIBRARY} ${PCL_SEARCH_LIBRARY} ${PCL_KDTREE_LIBRARY} ${PCL_FEATURES_LIBRARY}
+    ${PCL_SURFACE_LIBRARY})
+endif()
