@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <tbb/parallel_sort.h>
 
 namespace lithoscan {
 namespace {
@@ -127,7 +128,7 @@ MeshStats computeMeshStats(const IndexedMesh& mesh) {
     }
     s.isolatedVertices = static_cast<std::size_t>(std::count(referenced.begin(), referenced.end(), 0));
 
-    std::sort(records.begin(), records.end());
+    tbb::parallel_sort(records.begin(), records.end());
     std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary;
     for (std::size_t i = 0; i < records.size();) {
         std::size_t j = i;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <tbb/parallel_sort.h>
 
 namespace lithoscan {
 namespace {
@@ -35,7 +36,7 @@ OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces) {
             const std::uint32_t a = faces[f][k], b = faces[f][(k + 1) % 3];
             uses.push_back({std::min(a, b), std::max(a, b), f});
         }
-    std::sort(uses.begin(), uses.end());
+    tbb::parallel_sort(uses.begin(), uses.end());
     // Face adjacency across manifold edges (exactly two faces), CSR; single-use edges are the
     // borders, reported after the flips.
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;

@@ -22,7 +22,9 @@ struct TriMeshTraits : public OpenMesh::DefaultTraits {
 
 class TriMesh : public OpenMesh::TriMesh_ArrayKernelT<TriMeshTraits> {
 public:
-    static constexpr const char* kFaceLabelProperty = "f:label";
+    // "label", not "f:label": OpenMesh's OM writer skips properties named like its own
+    // ("x:name"), and this name must survive the catalogue's OM files.
+    static constexpr const char* kFaceLabelProperty = "label";
 
     TriMesh();
 

@@ -35,50 +35,30 @@ bool endAngle(const std::vector<SlicePoint>& pts, const std::vector<std::uint8_t
     return true;
 }
 
-}  // namespace
-
-LayerSplit splitIntoLayers(std::span<const Eigen::Vector3f> points, float spacing, const LayerSlicingOptions& o) {
-    LayerSplit split;
+// Steps 2-6 with the given axes: slices across sliceAxis, ordered along secondAxis, sides told
+// along thicknessAxis. Writes each point's layer and the length of its slice; collects the
+// margin angles at the slices' ends when asked. Returns the number of slices.
+std::size_t sliceAndSplit(std::span<const Eigen::Vector3f> points, const Eigen::Vector3f& origin,
+                          const Eigen::Vector3f& sliceAxis, const Eigen::Vector3f& secondAxis,
+                          const Eigen::Vector3f& thicknessAxis, float spacing, const LayerSlicingOptions& o,
+                          std::vector<std::uint8_t>& layer, std::vector<float>& span, std::vector<float>* angles) {
     const std::size_t n = points.size();
-    split.layer.assign(n, 0);
-    split.sliceAxis = Eigen::Vector3f::UnitX();
-    split.secondAxis = Eigen::Vector3f::UnitY();
-    split.thicknessAxis = Eigen::Vector3f::UnitZ();
-    if (n < 4 || spacing <= 0.f) return split;
-
-    // Step 1: principal axes.
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : points) mean += p.cast<double>();
-    mean /= static_cast<double>(n);
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& p : points) {
-        const Eigen::Vector3d d = p.cast<double>() - mean;
-        cov.noalias() += d * d.transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
-    split.thicknessAxis = solver.eigenvectors().col(0).cast<float>();
-    split.secondAxis = solver.eigenvectors().col(1).cast<float>();
-    split.sliceAxis = solver.eigenvectors().col(2).cast<float>();
-    const Eigen::Vector3f origin = mean.cast<float>();
-
-    // Step 2: slices.
     const float thickness = o.sliceThicknessFactor * spacing;
     float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
     std::vector<float> along(n);
     for (std::size_t i = 0; i < n; ++i) {
-        along[i] = (points[i] - origin).dot(split.sliceAxis);
+        along[i] = (points[i] - origin).dot(sliceAxis);
         lo = std::min(lo, along[i]);
         hi = std::max(hi, along[i]);
     }
-    split.slices = static_cast<std::size_t>((hi - lo) / thickness) + 1;
-    std::vector<std::vector<SlicePoint>> slices(split.slices);
+    const std::size_t count = static_cast<std::size_t>((hi - lo) / thickness) + 1;
+    std::vector<std::vector<SlicePoint>> slices(count);
     for (std::size_t i = 0; i < n; ++i) {
-        const auto k = std::min(split.slices - 1, static_cast<std::size_t>((along[i] - lo) / thickness));
+        const auto k = std::min(count - 1, static_cast<std::size_t>((along[i] - lo) / thickness));
         const Eigen::Vector3f d = points[i] - origin;
-        slices[k].push_back({d.dot(split.secondAxis), d.dot(split.thicknessAxis), static_cast<std::uint32_t>(i)});
+        slices[k].push_back({d.dot(secondAxis), d.dot(thicknessAxis), static_cast<std::uint32_t>(i)});
     }
 
-    std::vector<float> angles;
     std::vector<Eigen::Vector2f> line;
     for (auto& slice : slices) {
         const std::size_t m = slice.size();
@@ -106,18 +86,62 @@ LayerSplit splitIntoLayers(std::span<const Eigen::Vector3f> points, float spacin
             const Eigen::Vector2f& b = line[seg + 1];
             const float w = b.x() > a.x() ? std::clamp((p.s - a.x()) / (b.x() - a.x()), 0.f, 1.f) : 0.5f;
             const float mid = a.y() + w * (b.y() - a.y());
-            split.layer[p.index] = p.t >= mid ? 0 : 1;
+            layer[p.index] = p.t >= mid ? 0 : 1;
+            span[p.index] = slice.back().s - slice.front().s;
         }
         // Margin angle at both ends.
         float deg = 0.f;
         const float radius = o.marginProbeFactor * spacing;
         // Only slices much wider than the probe: across a narrow slice (the rounded end of an
         // artifact) the probe would take the whole section for a sharp corner.
-        if (m >= 12 && slice.back().s - slice.front().s > 4.f * radius) {
-            if (endAngle(slice, split.layer, slice.front(), radius, deg)) angles.push_back(deg);
-            if (endAngle(slice, split.layer, slice.back(), radius, deg)) angles.push_back(deg);
+        if (angles && m >= 12 && slice.back().s - slice.front().s > 4.f * radius) {
+            if (endAngle(slice, layer, slice.front(), radius, deg)) angles->push_back(deg);
+            if (endAngle(slice, layer, slice.back(), radius, deg)) angles->push_back(deg);
         }
     }
+    return count;
+}
+
+}  // namespace
+
+LayerSplit splitIntoLayers(std::span<const Eigen::Vector3f> points, float spacing, const LayerSlicingOptions& o) {
+    LayerSplit split;
+    const std::size_t n = points.size();
+    split.layer.assign(n, 0);
+    split.sliceAxis = Eigen::Vector3f::UnitX();
+    split.secondAxis = Eigen::Vector3f::UnitY();
+    split.thicknessAxis = Eigen::Vector3f::UnitZ();
+    if (n < 4 || spacing <= 0.f) return split;
+
+    // Step 1: principal axes.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : points) mean += p.cast<double>();
+    mean /= static_cast<double>(n);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : points) {
+        const Eigen::Vector3d d = p.cast<double>() - mean;
+        cov.noalias() += d * d.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
+    split.thicknessAxis = solver.eigenvectors().col(0).cast<float>();
+    split.secondAxis = solver.eigenvectors().col(1).cast<float>();
+    split.sliceAxis = solver.eigenvectors().col(2).cast<float>();
+    const Eigen::Vector3f origin = mean.cast<float>();
+
+    // Steps 2-6 along the longest axis, and once more along the middle axis. Slices across the
+    // ends of the long axis cut the artifact's end caps obliquely (a scraper's steep front, an
+    // arrowhead's tip), where a polyline through mass centres is no midline; there the slices
+    // of the other direction are long and clean. Each point keeps the side found in the
+    // direction whose slice through it is the longer.
+    std::vector<float> angles;
+    std::vector<std::uint8_t> layerAcross(n, 0);
+    std::vector<float> spanAlong(n, 0.f), spanAcross(n, 0.f);
+    split.slices = sliceAndSplit(points, origin, split.sliceAxis, split.secondAxis, split.thicknessAxis, spacing, o,
+                                 split.layer, spanAlong, &angles);
+    sliceAndSplit(points, origin, split.secondAxis, split.sliceAxis, split.thicknessAxis, spacing, o, layerAcross,
+                  spanAcross, nullptr);
+    for (std::size_t i = 0; i < n; ++i)
+        if (spanAcross[i] > spanAlong[i]) split.layer[i] = layerAcross[i];
     split.measuredEnds = angles.size();
     split.sharpEnds = static_cast<std::size_t>(
         std::count_if(angles.begin(), angles.end(), [&](float a) { return a < o.sharpAngleDegrees; }));

@@ -79,7 +79,8 @@ struct CloudCase {
 
 // One tool type for the size series, so that the figures scale with the point count rather than
 // with the shape; bigger hand axes rather than denser sampling, so that the spacing stays near
-// the scanner's 0.1-0.2 mm. The paper's rows use the objects of its figures at their sizes.
+// the scanner's 0.1-0.2 mm. The paper's rows use the objects of its figures, at lengths that
+// give its point counts at 0.1-0.2 mm.
 const std::vector<CloudCase>& allCases() {
     static const std::vector<CloudCase> cases = {
         {"100k", synth::ToolType::Handaxe, 70, 100'000, true},
@@ -136,8 +137,11 @@ void sortAlongMortonCurve(PointCloud& cloud) {
     cloud = cloud.select(order);
 }
 
-// Dart throwing gives n = area / (kappa s^2) points at spacing s, kappa about 1.41 on every tool
-// type; start from that and correct the spacing by sqrt(n / N) until the count is within 0.5 %.
+// Dart throwing gives n = area / (kappa s^2) points at spacing s, kappa 1.427 +- 0.005 on every
+// tool type at these densities (measured; about 1.41 at coarse ones). Start from that and correct
+// the spacing by sqrt(n / N) until the count is within 0.5 %: usually no correction is needed.
+constexpr double kKappa = 1.427;
+
 PreparedCloud prepare(const CloudCase& c, const Options& o) {
     const auto t0 = Clock::now();
     PreparedCloud p;
@@ -149,7 +153,7 @@ PreparedCloud prepare(const CloudCase& c, const Options& o) {
         s.cloud.dropNormals();  // ground-truth normals would be a gift to either method
         return std::move(s.cloud);
     };
-    double spacing = std::sqrt(area / (1.41 * static_cast<double>(c.points)));
+    double spacing = std::sqrt(area / (kKappa * static_cast<double>(c.points)));
     int samplings = 0;
     while (samplings < 4) {
         p.cloud = sample(spacing);
@@ -158,7 +162,7 @@ PreparedCloud prepare(const CloudCase& c, const Options& o) {
         if (std::abs(ratio - 1.0) <= 0.005) break;
         spacing *= std::sqrt(ratio);
     }
-    p.warmupSpacing = std::sqrt(area / (1.41 * kWarmupPoints));
+    p.warmupSpacing = std::sqrt(area / (kKappa * kWarmupPoints));
     p.warmup = sample(p.warmupSpacing);
     if (o.sorted) {
         sortAlongMortonCurve(p.cloud);
@@ -166,8 +170,8 @@ PreparedCloud prepare(const CloudCase& c, const Options& o) {
     }
     p.meanSpacing = meanSpacing(KnnIndex(p.cloud).allNeighbors(1));
     p.truth = std::make_unique<SurfaceDistance>(p.tool.mesh);
-    std::fprintf(stderr, "[bench] %-10s %s %.0f mm: %s points at %.3f mm (%d samplings, %.1f s)\n", c.label,
-                 synth::toolTypeName(c.type), c.length, withThousands(p.cloud.size()).c_str(), p.meanSpacing, samplings,
+    std::fprintf(stderr, "[bench] %-10s %s %.0f mm: %s points at %.3f mm (%d sampling%s, %.1f s)\n", c.label,
+                 synth::toolTypeName(c.type), c.length, withThousands(p.cloud.size()).c_str(), p.meanSpacing, samplings, samplings == 1 ? "" : "s",
                  std::chrono::duration<double>(Clock::now() - t0).count());
     return p;
 }

@@ -1,8 +1,9 @@
 // Reading PLY files written by other programs: every scalar type, both byte orders, ascii,
 // properties and elements to skip (lists included), polygons, labels, and damaged files.
 #include <bit>
-#include <chrono>
 #include <cstring>
+
+#include <sys/resource.h>
 
 #include <gtest/gtest.h>
 
@@ -239,6 +240,31 @@ TEST(PlyReader, MeshFileGivesItsVerticesAsPoints) {
 
 // ---- damaged files -------------------------------------------------------------------------
 
+// Lowers the soft address-space limit for its lifetime.
+class AddressSpaceCap {
+public:
+    explicit AddressSpaceCap(std::size_t bytes) {
+#if !defined(__SANITIZE_ADDRESS__)
+        if (::getrlimit(RLIMIT_AS, &old_) == 0 && (old_.rlim_cur == RLIM_INFINITY || old_.rlim_cur > bytes)) {
+            struct rlimit lower = old_;
+            lower.rlim_cur = bytes;
+            active_ = ::setrlimit(RLIMIT_AS, &lower) == 0;
+        }
+#else
+        (void)bytes;
+#endif
+    }
+    ~AddressSpaceCap() {
+        if (active_) ::setrlimit(RLIMIT_AS, &old_);
+    }
+    AddressSpaceCap(const AddressSpaceCap&) = delete;
+    AddressSpaceCap& operator=(const AddressSpaceCap&) = delete;
+
+private:
+    struct rlimit old_ {};
+    bool active_ = false;
+};
+
 const char* kBinaryHeader =
     "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\nproperty float y\n"
     "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
@@ -290,10 +316,13 @@ TEST(PlyReaderDamage, AbsurdCountIsRefusedAtOnceWithoutAllocating) {
     writeFile(dir / "huge.ply",
               "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
               "property float z\nend_header\n" + std::string(64, '\0'));
-    const auto start = std::chrono::steady_clock::now();
-    const IoError e = expectIoError([&] { (void)readPointCloud(dir / "huge.ply"); });
-    EXPECT_TRUE(mentions(e, "only 64 bytes follow"));
-    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));  // no 48 GB allocation first
+    {
+        // With the address space capped, allocating the 48 GB first would throw bad_alloc
+        // instead of the IoError. (AddressSanitizer reserves terabytes, so it cannot be capped.)
+        AddressSpaceCap cap(std::size_t{2} << 30);
+        const IoError e = expectIoError([&] { (void)readPointCloud(dir / "huge.ply"); });
+        EXPECT_TRUE(mentions(e, "only 64 bytes follow"));
+    }
     writeFile(dir / "huge.ply", "ply\nformat ascii 1.0\nelement vertex 900000000000\nproperty float x\nproperty float y\n"
                                 "property float z\nend_header\n0 0 0\n");
     EXPECT_TRUE(mentions(expectIoError([&] { (void)readPointCloud(dir / "huge.ply"); }), "more than the 4294967295"));

@@ -1,1 +1,2 @@
 lithoscan_unit_test(test_reconstruction SOURCES test_reconstruct_shapes.cpp LIBS lithoscan_reconstruction)
+lithoscan_unit_test(test_reconstruction_tools SOURCES test_reconstruct_tools.cpp LIBS lithoscan_reconstruction lithoscan_synthetic)
