@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -131,7 +132,11 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     const std::vector<std::uint32_t> order = mortonOrder(cloud);
     std::vector<Eigen::Vector3f> input(cloud.size());
     for (std::size_t i = 0; i < cloud.size(); ++i) input[i] = cloud.position(order[i]);
-    NeighborTable knn = KnnIndex(std::span<const Eigen::Vector3f>(input)).allNeighbors(o.k, progress.sub(0.0, 0.15));
+    // Three neighbours are enough to find duplicates and the mean spacing, which the layer
+    // decision needs; the k neighbours of step 1 are searched once that decision is made,
+    // for the whole cloud or for each layer.
+    std::optional<KnnIndex> index(std::in_place, std::span<const Eigen::Vector3f>(input));
+    NeighborTable knn = index->allNeighbors(3, progress.sub(0.0, 0.05));
     report.meanSpacing = meanSpacing(knn);
     const float tolerance = o.duplicateTolerance * static_cast<float>(report.meanSpacing);
     std::vector<std::uint32_t> kept;
@@ -144,12 +149,13 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
             if (nb[j] < i) duplicate = true;
         if (!duplicate) kept.push_back(i);
     }
+    knn = NeighborTable{};
     report.duplicatePoints = input.size() - kept.size();
     std::vector<Eigen::Vector3f> pts;
     if (report.duplicatePoints > 0) {
         pts.resize(kept.size());
         for (std::size_t i = 0; i < kept.size(); ++i) pts[i] = input[kept[i]];
-        knn = NeighborTable{};
+        index.reset();  // built on the points with their duplicates
     } else {
         pts = std::move(input);
     }
@@ -207,11 +213,12 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         std::vector<std::uint32_t> all(n);
         std::iota(all.begin(), all.end(), 0u);
         Pass pass;
-        if (knn.pointCount() == n) {
-            // Reuse step 1's neighbours for the single pass.
+        if (index) {
+            // Reuse the index of step 1 for the single pass.
             auto tn = Clock::now();
             pass.points = pts;
-            pass.knn = std::move(knn);
+            pass.knn = index->allNeighbors(o.k, progress.sub(0.15, 0.3));
+            index.reset();
             PointCloud local(n);
             for (std::size_t i = 0; i < n; ++i) local.setPosition(i, pts[i]);
             estimateNormals(local, pass.knn, NormalOptions{.k = o.k, .orientation = NormalOrientation::None});
@@ -225,7 +232,7 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         progress.throwIfCancelled();
         runPass(all, std::move(pass), progress.sub(0.4, 0.85));
     } else {
-        knn = NeighborTable{};
+        index.reset();
         std::vector<std::uint32_t> layer[2];
         for (std::uint32_t i = 0; i < n; ++i) layer[split.layer[i]].push_back(i);
         report.layerPoints[0] = layer[0].size();

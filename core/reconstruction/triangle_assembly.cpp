@@ -236,14 +236,33 @@ std::vector<std::uint32_t> TriangleAssembly::tinyComponents() const {
         parent[find(t[0])] = find(t[1]);
         parent[find(t[1])] = find(t[2]);
     }
-    std::unordered_map<std::uint32_t, std::size_t> size;
+    std::vector<std::uint32_t> size(parent.size(), 0);
     for (const Triangle& t : faces_) ++size[find(t[0])];
-    std::size_t largest = 0;
-    for (const auto& [root, count] : size) largest = std::max(largest, count);
+    const std::size_t largest = size.empty() ? 0 : *std::max_element(size.begin(), size.end());
     std::vector<std::uint32_t> out;
     if (largest < 100 * kIslandFaces) return out;
     for (std::uint32_t f = 0; f < faces_.size(); ++f)
         if (size[find(faces_[f][0])] < kIslandFaces) out.push_back(f);
+    return out;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> TriangleAssembly::borderHalfEdges() const {
+    // From the vertex lists, in parallel and without sorting all half-edges again: a face's
+    // edge a -> b that no other face shares borders a gap, which runs b -> a.
+    const std::size_t nf = faces_.size();
+    const std::size_t block = 16384;
+    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> parts((nf + block - 1) / block);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts.size(), 1), [&](const auto& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b)
+            for (std::size_t f = b * block, end = std::min(nf, f + block); f < end; ++f)
+                for (int k = 0; k < 3; ++k) {
+                    const std::uint32_t x = faces_[f][k], y = faces_[f][(k + 1) % 3];
+                    if (edgeFaces(x, y) == 1) parts[b].emplace_back(y, x);
+                }
+    });
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+    for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+    std::sort(out.begin(), out.end());
     return out;
 }
 
@@ -290,8 +309,8 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
     std::sort(drop.begin(), drop.end());
     drop.erase(std::unique(drop.begin(), drop.end()), drop.end());
     if (!drop.empty()) {
-        removeFaces(drop);
-        oriented = makeOrientationConsistent(faces_);
+        removeFaces(drop);  // the rest stays consistent
+        oriented.borderHalfEdges = borderHalfEdges();
     }
     if (maxEdges < 3) return 0;
     // Rounds: a gap that cannot be closed because faces elsewhere already use the edges its
@@ -306,7 +325,7 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
         std::sort(blockers_.begin(), blockers_.end());
         blockers_.erase(std::unique(blockers_.begin(), blockers_.end()), blockers_.end());
         removeFaces(blockers_);
-        oriented = makeOrientationConsistent(faces_);
+        oriented.borderHalfEdges = borderHalfEdges();
     }
     return closed;
 }

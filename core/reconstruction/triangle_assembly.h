@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -64,6 +65,7 @@ private:
     std::size_t edgeFaces(std::uint32_t a, std::uint32_t b) const;
     void removeFaces(const std::vector<std::uint32_t>& ascending);
     std::vector<std::uint32_t> tinyComponents() const;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> borderHalfEdges() const;  // faces consistent
     std::size_t closeGaps(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& gapEdges, std::size_t maxEdges,
                           std::size_t seamMaxEdges, std::span<const std::uint8_t> seam);
     bool closeLoop(const std::vector<std::uint32_t>& loop);
