@@ -142,3 +142,55 @@ TEST(Cli, MissingInputAndUnknownFormat) {
     EXPECT_NE(r.err.find("cube.docx"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "cube.docx"));
 }
+
+TEST(Cli, SynthThenReconstructGivesAClosedMesh) {
+    test::ScratchDir dir;
+    const std::string pts = (dir / "pts.ply").string(), mesh = (dir / "mesh.ply").string();
+    auto r = cli("synth --type pot-fragment --seed 2 --length 30 --mesh '" + (dir / "truth.ply").string() +
+                     "' --points '" + pts + "' --spacing 0.3 --noise 0.01",
+                 dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = cli("reconstruct '" + pts + "' -o '" + mesh + "' --json", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_GT(j["triangles"].get<int>(), 1000);
+    EXPECT_EQ(j["layers"]["used"], false);  // a sherd has no sharp margin
+    EXPECT_EQ(j["topology"]["boundary_loops"], 0);
+    EXPECT_EQ(j["topology"]["non_manifold_edges"], 0);
+    EXPECT_GT(j["seconds"]["total"].get<double>(), 0.0);
+    EXPECT_EQ(readMesh(mesh).triangles.size(), j["triangles"].get<std::size_t>());
+    // Forced layers and a thread limit are honoured.
+    r = cli("reconstruct '" + pts + "' -o '" + mesh + "' --layers on --threads 1 --json", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["layers"]["used"], true);
+}
+
+TEST(Cli, ReconstructRefusesBadOptionsAndTooFewPoints) {
+    test::ScratchDir dir;
+    {
+        std::ofstream f(dir / "two.xyz");
+        f << "0 0 0\n1 0 0\n";
+    }
+    const std::string in = (dir / "two.xyz").string(), out = (dir / "m.ply").string();
+    auto r = cli("reconstruct '" + in + "' -o '" + out + "' --layers maybe", dir);
+    EXPECT_EQ(r.exitCode, 2);
+    r = cli("reconstruct '" + in + "' -o '" + out + "'", dir);
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("at least 3 points"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(Cli, DemoScansAndReconstructsABoard) {
+    test::ScratchDir dir;
+    const auto out = dir / "demo";
+    const auto r = cli("demo --artifacts 2 --seed 3 --spacing 0.5 --out '" + out.string() + "'", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(std::filesystem::exists(out / "scene.json"));
+    for (const char* suffix : {"-truth.ply", "-scan.ply", "-mesh.ply"}) {
+        bool found = false;
+        for (const auto& e : std::filesystem::directory_iterator(out))
+            found |= e.path().filename().string().ends_with(suffix);
+        EXPECT_TRUE(found) << suffix;
+    }
+    EXPECT_NE(r.out.find("p95 err"), std::string::npos) << r.out;
+}
