@@ -55,37 +55,36 @@ SurfaceDistance::~SurfaceDistance() = default;
 SurfaceDistance::SurfaceDistance(SurfaceDistance&&) noexcept = default;
 SurfaceDistance& SurfaceDistance::operator=(SurfaceDistance&&) noexcept = default;
 
-SurfaceDistance::Closest SurfaceDistance::closest(const Eigen::Vector3f& p) const {
+template <class Visit>
+void SurfaceDistance::forEachCandidate(const Eigen::Vector3f& p, Visit&& visit) const {
     thread_local std::vector<Neighbor> near;
     vertexIndex_->knn(p, kNearestVertices, near);
-    Closest best{std::numeric_limits<float>::infinity(), UINT32_MAX};
     const PointCloud& v = reference_->vertices;
     for (const Neighbor& n : near)
         for (std::uint32_t k = faceStart_[n.index]; k < faceStart_[n.index + 1]; ++k) {
             const std::uint32_t f = faceList_[k];
             const Triangle& t = reference_->triangles[f];
-            const float d = (closestOnTriangle(p, v.position(t[0]), v.position(t[1]), v.position(t[2])) - p).norm();
-            if (d < best.distance) best = {d, f};
+            visit((closestOnTriangle(p, v.position(t[0]), v.position(t[1]), v.position(t[2])) - p).norm(), f);
         }
+}
+
+SurfaceDistance::Closest SurfaceDistance::closest(const Eigen::Vector3f& p) const {
+    Closest best{std::numeric_limits<float>::infinity(), UINT32_MAX};
+    forEachCandidate(p, [&](float d, std::uint32_t f) {
+        if (d < best.distance) best = {d, f};
+    });
     return best;
 }
 
 void SurfaceDistance::nearFaces(const Eigen::Vector3f& p, float slack, std::vector<std::uint32_t>& out) const {
-    out.clear();
-    thread_local std::vector<Neighbor> near;
     thread_local std::vector<std::pair<float, std::uint32_t>> hits;
-    vertexIndex_->knn(p, kNearestVertices, near);
     hits.clear();
+    out.clear();
     float best = std::numeric_limits<float>::infinity();
-    const PointCloud& v = reference_->vertices;
-    for (const Neighbor& n : near)
-        for (std::uint32_t k = faceStart_[n.index]; k < faceStart_[n.index + 1]; ++k) {
-            const std::uint32_t f = faceList_[k];
-            const Triangle& t = reference_->triangles[f];
-            const float d = (closestOnTriangle(p, v.position(t[0]), v.position(t[1]), v.position(t[2])) - p).norm();
-            hits.emplace_back(d, f);
-            best = std::min(best, d);
-        }
+    forEachCandidate(p, [&](float d, std::uint32_t f) {
+        hits.emplace_back(d, f);
+        best = std::min(best, d);
+    });
     for (const auto& [d, f] : hits)
         if (d <= best + slack && std::find(out.begin(), out.end(), f) == out.end()) out.push_back(f);
 }

@@ -39,6 +39,10 @@ public:
     const IndexedMesh& reference() const noexcept { return *reference_; }
 
 private:
+    // Calls visit(distance, face) for the faces around the reference vertices nearest to p.
+    template <class Visit>
+    void forEachCandidate(const Eigen::Vector3f& p, Visit&& visit) const;
+
     const IndexedMesh* reference_;
     std::unique_ptr<KnnIndex> vertexIndex_;
     std::vector<std::uint32_t> faceStart_, faceList_;  // faces around each vertex (CSR)

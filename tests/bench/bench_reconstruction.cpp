@@ -30,6 +30,7 @@
 #include "bench_support_child.h"
 #include "bench_support_table.h"
 #include "geometry/knn_index.h"
+#include "geometry/spatial_order.h"
 #include "mesh/mesh_stats.h"
 #include "mesh/orientation.h"
 #include "mesh/surface_distance.h"
@@ -109,33 +110,9 @@ struct Options {
     std::chrono::seconds timeout{600};
 };
 
-// Z-order of the points (21 bits per axis over the bounding box): neighbours in space become
-// mostly neighbours in memory, as in a scan that arrives profile by profile.
-void sortAlongMortonCurve(PointCloud& cloud) {
-    auto spread = [](std::uint64_t x) {  // bit i of x to bit 3i
-        x &= 0x1fffff;
-        x = (x | x << 32) & 0x1f00000000ffffULL;
-        x = (x | x << 16) & 0x1f0000ff0000ffULL;
-        x = (x | x << 8) & 0x100f00f00f00f00fULL;
-        x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-        x = (x | x << 2) & 0x1249249249249249ULL;
-        return x;
-    };
-    const Aabb box = cloud.bounds();
-    const Eigen::Vector3f scale = Eigen::Vector3f::Constant(2097151.f).cwiseQuotient(
-        (box.max - box.min).cwiseMax(Eigen::Vector3f::Constant(1e-6f)));
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(cloud.size());
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-        const Eigen::Vector3f q = (cloud.position(i) - box.min).cwiseProduct(scale);
-        keyed[i] = {spread(static_cast<std::uint64_t>(q.x())) | spread(static_cast<std::uint64_t>(q.y())) << 1 |
-                        spread(static_cast<std::uint64_t>(q.z())) << 2,
-                    static_cast<std::uint32_t>(i)};
-    }
-    std::sort(keyed.begin(), keyed.end());
-    std::vector<std::uint32_t> order(keyed.size());
-    for (std::size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
-    cloud = cloud.select(order);
-}
+// Z-order of the points: neighbours in space become mostly neighbours in memory, as in a scan
+// that arrives profile by profile.
+void sortAlongMortonCurve(PointCloud& cloud) { cloud = cloud.select(mortonOrder(cloud)); }
 
 // Dart throwing gives n = area / (kappa s^2) points at spacing s, kappa 1.427 +- 0.005 on every
 // tool type at these densities (measured; about 1.41 at coarse ones). Start from that and correct
