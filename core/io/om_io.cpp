@@ -4,8 +4,9 @@
 // through AtomicFileWriter like every other format.
 //
 // Labels: OpenMesh's OM writer skips properties whose name has ':' as its second character
-// (OMWriter.cc: those are its own "v:points", "f:normals", ...), so TriMesh's "f:label" is never
-// written under that name. It is stored as the face property "label" and restored from it.
+// (OMWriter.cc: those are its own "v:points", "f:normals", ...). TriMesh's label is therefore
+// named "label" and written as it is; should it ever be given such a reserved name, it would be
+// mirrored under "label" and restored from it (kLabelNameReserved below).
 #include <exception>
 #include <istream>
 #include <optional>

@@ -246,23 +246,33 @@ std::vector<std::uint32_t> TriangleAssembly::tinyComponents() const {
     return out;
 }
 
-std::vector<std::pair<std::uint32_t, std::uint32_t>> TriangleAssembly::borderHalfEdges() const {
-    // From the vertex lists, in parallel and without sorting all half-edges again: a face's
-    // edge a -> b that no other face shares borders a gap, which runs b -> a.
-    const std::size_t nf = faces_.size();
-    const std::size_t block = 16384;
-    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> parts((nf + block - 1) / block);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts.size(), 1), [&](const auto& r) {
-        for (std::size_t b = r.begin(); b != r.end(); ++b)
-            for (std::size_t f = b * block, end = std::min(nf, f + block); f < end; ++f)
-                for (int k = 0; k < 3; ++k) {
-                    const std::uint32_t x = faces_[f][k], y = faces_[f][(k + 1) % 3];
-                    if (edgeFaces(x, y) == 1) parts[b].emplace_back(y, x);
-                }
-    });
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
-    for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+std::vector<std::uint32_t> TriangleAssembly::verticesOf(
+    const std::vector<std::uint32_t>& faces, const std::vector<std::pair<std::uint32_t, std::uint32_t>>& halfEdges) const {
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t f : faces) out.insert(out.end(), faces_[f].begin(), faces_[f].end());
+    for (const auto& [a, b] : halfEdges) {
+        out.push_back(a);
+        out.push_back(b);
+    }
     std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> TriangleAssembly::borderHalfEdgesAround(
+    const std::vector<std::uint32_t>& vertices) const {
+    // Only faces at these vertices can have changed their border (faces were removed there, or
+    // the border ran there): no need to look at the whole surface again. A face's edge a -> b
+    // that no other face shares borders a gap, which runs b -> a.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+    for (std::uint32_t v : vertices)
+        for (std::uint32_t f : vertexFaces_[v])
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t x = faces_[f][k], y = faces_[f][(k + 1) % 3];
+                if ((x == v || y == v) && edgeFaces(x, y) == 1) out.emplace_back(y, x);
+            }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
 }
 
@@ -309,8 +319,9 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
     std::sort(drop.begin(), drop.end());
     drop.erase(std::unique(drop.begin(), drop.end()), drop.end());
     if (!drop.empty()) {
+        const std::vector<std::uint32_t> around = verticesOf(drop, oriented.borderHalfEdges);
         removeFaces(drop);  // the rest stays consistent
-        oriented.borderHalfEdges = borderHalfEdges();
+        oriented.borderHalfEdges = borderHalfEdgesAround(around);
     }
     if (maxEdges < 3) return 0;
     // Rounds: a gap that cannot be closed because faces elsewhere already use the edges its
@@ -324,8 +335,9 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
         if (blockers_.empty()) break;
         std::sort(blockers_.begin(), blockers_.end());
         blockers_.erase(std::unique(blockers_.begin(), blockers_.end()), blockers_.end());
+        const std::vector<std::uint32_t> around = verticesOf(blockers_, oriented.borderHalfEdges);
         removeFaces(blockers_);
-        oriented.borderHalfEdges = borderHalfEdges();
+        oriented.borderHalfEdges = borderHalfEdgesAround(around);
     }
     return closed;
 }

@@ -65,7 +65,10 @@ private:
     std::size_t edgeFaces(std::uint32_t a, std::uint32_t b) const;
     void removeFaces(const std::vector<std::uint32_t>& ascending);
     std::vector<std::uint32_t> tinyComponents() const;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> borderHalfEdges() const;  // faces consistent
+    std::vector<std::uint32_t> verticesOf(const std::vector<std::uint32_t>& faces,
+                                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& halfEdges) const;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> borderHalfEdgesAround(
+        const std::vector<std::uint32_t>& vertices) const;  // faces consistent
     std::size_t closeGaps(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& gapEdges, std::size_t maxEdges,
                           std::size_t seamMaxEdges, std::span<const std::uint8_t> seam);
     bool closeLoop(const std::vector<std::uint32_t>& loop);
