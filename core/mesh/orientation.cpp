@@ -26,8 +26,7 @@ bool runs(const Triangle& t, std::uint32_t a, std::uint32_t b) {
 
 }  // namespace
 
-OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces) {
-    OrientationReport report;
+FaceAdjacency faceAdjacency(const std::vector<Triangle>& faces) {
     const std::size_t nf = faces.size();
     std::vector<EdgeUse> uses;
     uses.reserve(nf * 3);
@@ -37,18 +36,25 @@ OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces) {
             uses.push_back({std::min(a, b), std::max(a, b), f});
         }
     tbb::parallel_sort(uses.begin(), uses.end());
-    // Face adjacency across manifold edges (exactly two faces), CSR; single-use edges are the
-    // borders, reported after the flips.
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    std::vector<EdgeUse> single;
+    FaceAdjacency adjacency;
     for (std::size_t i = 0; i < uses.size();) {
         std::size_t j = i + 1;
         while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
-        if (j - i == 2) pairs.emplace_back(uses[i].face, uses[i + 1].face);
-        if (j - i == 1) single.push_back(uses[i]);
+        if (j - i == 2) adjacency.pairs.emplace_back(uses[i].face, uses[i + 1].face);
+        if (j - i == 1) adjacency.single.push_back({uses[i].face, uses[i].lo, uses[i].hi});
         i = j;
     }
-    std::vector<EdgeUse>().swap(uses);
+    return adjacency;
+}
+
+OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces) {
+    return makeOrientationConsistent(faces, faceAdjacency(faces));
+}
+
+OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, const FaceAdjacency& adjacency) {
+    OrientationReport report;
+    const std::size_t nf = faces.size();
+    const auto& pairs = adjacency.pairs;
     std::vector<std::uint32_t> start(nf + 1, 0);
     for (const auto& [a, b] : pairs) { ++start[a + 1]; ++start[b + 1]; }
     for (std::size_t f = 0; f < nf; ++f) start[f + 1] += start[f];
@@ -101,7 +107,7 @@ OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces) {
     std::sort(report.conflictingFaces.begin(), report.conflictingFaces.end());
     report.conflictingFaces.erase(std::unique(report.conflictingFaces.begin(), report.conflictingFaces.end()),
                                   report.conflictingFaces.end());
-    for (const EdgeUse& e : single) {
+    for (const FaceAdjacency::Single& e : adjacency.single) {
         const bool forward = runs(faces[e.face], e.lo, e.hi);
         report.borderHalfEdges.emplace_back(forward ? e.hi : e.lo, forward ? e.lo : e.hi);
     }

@@ -25,10 +25,24 @@ struct OrientationReport {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> borderHalfEdges;
 };
 
+// Which faces meet across which edges: pairs of faces on an edge of exactly two faces, and the
+// edges (as vertex pairs lo < hi) of exactly one face. Independent of the faces' orientation.
+struct FaceAdjacency {
+    struct Single {
+        std::uint32_t face, lo, hi;
+    };
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    std::vector<Single> single;
+};
+
+// By sorting all half-edges; a caller that keeps faces per vertex can build it cheaper.
+FaceAdjacency faceAdjacency(const std::vector<Triangle>& faces);
+
 // Flips faces so that faces sharing an edge run it in opposite directions, breadth-first over
 // each part connected through edges of exactly two faces. Which way each part faces is left
 // as it comes; orientOutward decides that.
 OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces);
+OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, const FaceAdjacency& adjacency);
 
 // Turns each connected part of an already consistent mesh outward (see orientFaces).
 void orientOutward(IndexedMesh& mesh, std::span<const Eigen::Vector3f> referenceNormals = {});

@@ -246,6 +246,37 @@ std::vector<std::uint32_t> TriangleAssembly::tinyComponents() const {
     return out;
 }
 
+FaceAdjacency TriangleAssembly::adjacency() const {
+    // From the faces kept per vertex, in parallel blocks joined in order (deterministic).
+    const std::size_t nf = faces_.size();
+    const std::size_t block = 16384;
+    std::vector<FaceAdjacency> parts((nf + block - 1) / block);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts.size(), 1), [&](const auto& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b)
+            for (std::uint32_t f = static_cast<std::uint32_t>(b * block), end = static_cast<std::uint32_t>(std::min(nf, (b + 1) * block)); f < end; ++f)
+                for (int k = 0; k < 3; ++k) {
+                    const std::uint32_t x = faces_[f][k], y = faces_[f][(k + 1) % 3];
+                    std::uint32_t other = UINT32_MAX, count = 0;
+                    for (std::uint32_t g : vertexFaces_[x]) {
+                        if (g == f) continue;
+                        const Triangle& t = faces_[g];
+                        if (t[0] == y || t[1] == y || t[2] == y) {
+                            other = g;
+                            ++count;
+                        }
+                    }
+                    if (count == 0) parts[b].single.push_back({f, std::min(x, y), std::max(x, y)});
+                    else if (count == 1 && f < other) parts[b].pairs.emplace_back(f, other);
+                }
+    });
+    FaceAdjacency out;
+    for (auto& p : parts) {
+        out.pairs.insert(out.pairs.end(), p.pairs.begin(), p.pairs.end());
+        out.single.insert(out.single.end(), p.single.begin(), p.single.end());
+    }
+    return out;
+}
+
 std::vector<std::uint32_t> TriangleAssembly::verticesOf(
     const std::vector<std::uint32_t>& faces, const std::vector<std::pair<std::uint32_t, std::uint32_t>>& halfEdges) const {
     std::vector<std::uint32_t> out;
@@ -312,7 +343,7 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
     // fan tells which half-edge continues which gap. Two faces that run the same half-edge
     // cannot both be right (the surface folds there): both go, and the gap they leave is
     // closed like any other.
-    OrientationReport oriented = makeOrientationConsistent(faces_);
+    OrientationReport oriented = makeOrientationConsistent(faces_, adjacency());
     std::vector<std::uint32_t> drop = oriented.conflictingFaces;
     const std::vector<std::uint32_t> islands = tinyComponents();
     drop.insert(drop.end(), islands.begin(), islands.end());

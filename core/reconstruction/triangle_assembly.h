@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "mesh/indexed_mesh.h"
+#include "mesh/orientation.h"
 #include "reconstruction/local_delaunay.h"
 
 namespace lithoscan {
@@ -65,6 +66,7 @@ private:
     std::size_t edgeFaces(std::uint32_t a, std::uint32_t b) const;
     void removeFaces(const std::vector<std::uint32_t>& ascending);
     std::vector<std::uint32_t> tinyComponents() const;
+    FaceAdjacency adjacency() const;
     std::vector<std::uint32_t> verticesOf(const std::vector<std::uint32_t>& faces,
                                           const std::vector<std::pair<std::uint32_t, std::uint32_t>>& halfEdges) const;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> borderHalfEdgesAround(
