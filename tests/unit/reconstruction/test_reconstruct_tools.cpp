@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include "mesh/mesh_stats.h"
 #include "mesh/surface_distance.h"
 #include "synthetic/scan_sampler.h"
@@ -22,6 +24,11 @@ struct Case {
     double length;
     bool sharp;  // should the automatic decision take layers
 };
+
+// How CTest and GoogleTest name a case (instead of a dump of its bytes).
+[[maybe_unused]] void PrintTo(const Case& c, std::ostream* os) {
+    *os << synth::toolTypeName(c.type) << " " << c.length << " mm";
+}
 
 class ToolReconstruction : public ::testing::TestWithParam<Case> {};
 
