@@ -39,7 +39,13 @@ float longestEdge(std::span<const Eigen::Vector3f> p, const Triangle& t) {
 }  // namespace
 
 TriangleAssembly::TriangleAssembly(std::span<const Eigen::Vector3f> points, std::vector<Eigen::Vector3f> frameNormals)
-    : points_(points), frame_(std::move(frameNormals)), vertexFaces_(points.size()) {}
+    : points_(points), frame_(std::move(frameNormals)), vertexFaces_(points.size()) {
+    // Room for a typical fan (six faces, a few more at borders) up front, allocated in
+    // parallel: the sequential insertion then rarely touches the allocator.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertexFaces_.size(), 8192), [&](const auto& r) {
+        for (std::size_t v = r.begin(); v != r.end(); ++v) vertexFaces_[v].reserve(8);
+    });
+}
 
 std::size_t TriangleAssembly::edgeFaces(std::uint32_t a, std::uint32_t b) const {
     std::size_t n = 0;
