@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "analytic_shapes.h"
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -10,43 +12,12 @@ using namespace lithoscan;
 
 namespace {
 
-// Points spread evenly over a sphere (Fibonacci lattice), with the true outward normals.
 PointCloud sphere(std::size_t n, float radius, std::vector<Eigen::Vector3f>& truth) {
-    PointCloud c;
-    const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
-    for (std::size_t i = 0; i < n; ++i) {
-        const double z = 1.0 - 2.0 * (static_cast<double>(i) + 0.5) / static_cast<double>(n);
-        const double r = std::sqrt(1.0 - z * z);
-        const double phi = golden * static_cast<double>(i);
-        const Eigen::Vector3f d(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z));
-        c.addPoint(radius * d);
-        truth.push_back(d);
-    }
-    return c;
+    return test::fibonacciSphere(n, radius, &truth);
 }
 
-// A lens: two spherical caps that meet at a sharp rim with the given dihedral angle, like the
-// margin of a thin blade (seed paper section IV, Fig. 4).
 PointCloud lens(float edgeAngleDeg, float radius, float spacing, std::vector<Eigen::Vector3f>& truth) {
-    const double half = edgeAngleDeg * std::numbers::pi / 360.0;
-    const double d = radius * std::cos(half);  // sphere centres at -d (top cap) and +d (bottom)
-    PointCloud c;
-    const double capArea = 2.0 * std::numbers::pi * radius * (radius - d);
-    const std::size_t n = static_cast<std::size_t>(capArea / (spacing * spacing));
-    const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
-    for (int side = 0; side < 2; ++side) {
-        for (std::size_t i = 0; i < n; ++i) {
-            // Uniform in height on a sphere is uniform in area.
-            const double t = d / radius + (1.0 - d / radius) * (static_cast<double>(i) + 0.5) / static_cast<double>(n);
-            const double r = std::sqrt(1.0 - t * t);
-            const double phi = golden * static_cast<double>(i) + side;
-            Eigen::Vector3d dir(r * std::cos(phi), r * std::sin(phi), side == 0 ? t : -t);
-            const Eigen::Vector3d centre(0, 0, side == 0 ? -d : d);
-            c.addPoint((centre + radius * dir).cast<float>());
-            truth.push_back(dir.cast<float>());
-        }
-    }
-    return c;
+    return test::lens(edgeAngleDeg, radius, test::lensPointsPerSide(edgeAngleDeg, radius, spacing), truth, 0.f, 1, 1.0);
 }
 
 double agreeingFraction(const PointCloud& c, const std::vector<Eigen::Vector3f>& truth, double minCos) {

@@ -7,23 +7,14 @@
 #include <numbers>
 #include <random>
 
+#include "analytic_shapes.h"
 #include "mesh/mesh_stats.h"
 
 using namespace lithoscan;
 
 namespace {
 
-PointCloud fibonacciSphere(std::size_t n, float radius) {
-    PointCloud c;
-    const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
-    for (std::size_t i = 0; i < n; ++i) {
-        const double z = 1.0 - 2.0 * (static_cast<double>(i) + 0.5) / static_cast<double>(n);
-        const double r = std::sqrt(1.0 - z * z);
-        const double phi = golden * static_cast<double>(i);
-        c.addPoint(Eigen::Vector3f(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z)) * radius);
-    }
-    return c;
-}
+using test::fibonacciSphere;
 
 }  // namespace
 
@@ -44,29 +35,7 @@ TEST(Reconstruct, SphereGivesAClosedOutwardMesh) {
 
 namespace {
 
-// A lens: two spherical caps meeting at a sharp rim of the given dihedral angle, like a blade's
-// margin (seed paper Fig. 4). Returns the true outward normal of each point too.
-PointCloud lens(float edgeAngleDeg, float radius, std::size_t perSide, std::vector<Eigen::Vector3f>& truth,
-                float noise = 0.f, unsigned seed = 1) {
-    const double half = edgeAngleDeg * std::numbers::pi / 360.0;
-    const double d = radius * std::cos(half);
-    PointCloud c;
-    const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
-    std::mt19937 rng(seed);
-    std::normal_distribution<float> gauss(0.f, 1.f);
-    for (int side = 0; side < 2; ++side)
-        for (std::size_t i = 0; i < perSide; ++i) {
-            const double t = d / radius + (1.0 - d / radius) * (static_cast<double>(i) + 0.5) / static_cast<double>(perSide);
-            const double r = std::sqrt(1.0 - t * t);
-            const double phi = golden * static_cast<double>(i) + side * 0.5;
-            const Eigen::Vector3d dir(r * std::cos(phi), r * std::sin(phi), side == 0 ? t : -t);
-            const Eigen::Vector3d centre(0, 0, side == 0 ? -d : d);
-            const Eigen::Vector3f p = (centre + radius * dir).cast<float>();
-            c.addPoint(p + (noise > 0 ? noise * gauss(rng) : 0.f) * dir.cast<float>());
-            truth.push_back(dir.cast<float>());
-        }
-    return c;
-}
+using test::lens;
 
 // Faces whose normal is more than 90 degrees from the true normal at each of their vertices:
 // the triangles that join the two sides of a blade. (A face on the rim itself, whose vertices
