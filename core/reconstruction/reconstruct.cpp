@@ -64,14 +64,20 @@ struct Pass {
     std::vector<float> spacing;
 };
 
-// kNN and unsigned PCA normals of a subset of the points.
+// kNN and unsigned PCA normals of a subset of the points. `built`, when given, is an index of
+// exactly these points (step 1's, for a single pass over the whole cloud), searched instead of
+// building another.
 Pass preparePass(std::span<const Eigen::Vector3f> all, std::span<const std::uint32_t> subset, std::size_t k,
-                 const Progress& progress) {
+                 const Progress& progress, const KnnIndex* built = nullptr) {
     Pass pass;
     pass.points.resize(subset.size());
     for (std::size_t i = 0; i < subset.size(); ++i) pass.points[i] = all[subset[i]];
-    const KnnIndex index(std::span<const Eigen::Vector3f>(pass.points));
-    pass.knn = index.allNeighbors(k, progress);
+    if (built) {
+        pass.knn = built->allNeighbors(k, progress);
+    } else {
+        const KnnIndex index(std::span<const Eigen::Vector3f>(pass.points));
+        pass.knn = index.allNeighbors(k, progress);
+    }
     PointCloud local(pass.points.size());
     for (std::size_t i = 0; i < pass.points.size(); ++i) local.setPosition(i, pass.points[i]);
     estimateNormals(local, pass.knn, NormalOptions{.k = k, .orientation = NormalOrientation::None});
@@ -172,9 +178,9 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         assembly.addPass(rings, subset, maxEdge, shared);
         report.secondsAssembly += since(tr);
     };
-    auto timedPrepare = [&](std::span<const std::uint32_t> subset, const Progress& p) {
+    auto timedPrepare = [&](std::span<const std::uint32_t> subset, const Progress& p, const KnnIndex* built = nullptr) {
         auto tn = Clock::now();
-        Pass pass = preparePass(pts, subset, o.k, p);
+        Pass pass = preparePass(pts, subset, o.k, p, built);
         report.secondsNormals += since(tn);
         return pass;
     };
@@ -182,23 +188,9 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     if (!useLayers) {
         std::vector<std::uint32_t> all(n);
         std::iota(all.begin(), all.end(), 0u);
-        Pass pass;
-        if (index) {
-            // Reuse the index of step 1 for the single pass.
-            auto tn = Clock::now();
-            pass.points = pts;
-            pass.knn = index->allNeighbors(o.k, progress.sub(0.15, 0.3));
-            index.reset();
-            PointCloud local(n);
-            for (std::size_t i = 0; i < n; ++i) local.setPosition(i, pts[i]);
-            estimateNormals(local, pass.knn, NormalOptions{.k = o.k, .orientation = NormalOrientation::None});
-            pass.normals.resize(n);
-            for (std::size_t i = 0; i < n; ++i) pass.normals[i] = local.normal(i);
-            pass.spacing = localSpacing(pass.knn);
-            report.secondsNormals += since(tn);
-        } else {
-            pass = timedPrepare(all, progress.sub(0.15, 0.4));
-        }
+        // A single pass over the whole cloud searches step 1's index again.
+        Pass pass = timedPrepare(all, progress.sub(0.15, 0.4), index ? &*index : nullptr);
+        index.reset();
         progress.throwIfCancelled();
         runPass(all, std::move(pass), progress.sub(0.4, 0.85));
     } else {
