@@ -1,7 +1,10 @@
 #include "geometry/knn_index.h"
 
+#include "base/error.h"
+
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include <nanoflann.hpp>
 #include <tbb/blocked_range.h>
@@ -127,6 +130,85 @@ NeighborTable KnnIndex::allNeighbors(std::size_t k, const Progress& progress) co
             }
         });
         progress.report(static_cast<double>(end) / static_cast<double>(n), "neighbours");
+    }
+    return table;
+}
+
+NeighborTable subsetNeighbors(const KnnIndex& index, const NeighborTable& all, std::span<const std::uint32_t> subset,
+                              std::size_t k, const Progress& progress) {
+    NeighborTable table;
+    const std::size_t m = subset.size();
+    if (m < 2) return table;
+    if (all.pointCount() != index.size()) throw InvalidArgument("subsetNeighbors: the table is not the index's");
+    k = std::min(k, m - 1);
+    table.k = k;
+    table.index.resize(m * k);
+    table.squaredDistance.resize(m * k);
+    std::vector<std::uint32_t> local(index.size(), UINT32_MAX);
+    for (std::size_t i = 0; i < m; ++i) local[subset[i]] = static_cast<std::uint32_t>(i);
+    std::vector<std::uint32_t> far;  // rows left to the subset's own search
+    std::mutex farMutex;
+    const std::size_t chunk = 16384;
+    for (std::size_t begin = 0; begin < m; begin += chunk * 8) {
+        progress.throwIfCancelled();
+        const std::size_t end = std::min(m, begin + chunk * 8);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, 1024), [&](const auto& range) {
+            std::vector<Neighbor> found;
+            for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                const std::uint32_t g = subset[i];
+                std::uint32_t* outIdx = table.index.data() + i * k;
+                float* outD2 = table.squaredDistance.data() + i * k;
+                std::size_t taken = 0;
+                const auto nb = all.neighbors(g);
+                const auto d2 = all.squaredDistances(g);
+                for (std::size_t j = 0; j < nb.size() && taken < k; ++j) {
+                    if (local[nb[j]] == UINT32_MAX) continue;
+                    outIdx[taken] = local[nb[j]];
+                    outD2[taken] = d2[j];
+                    ++taken;
+                }
+                // Members are missing from the row (a point beside the subset's border): search
+                // wider; the few that still lack members are searched below.
+                if (taken < k) {
+                    index.knn(index.point(g), std::max(4 * k, 2 * all.k) + 1, found);
+                    taken = 0;
+                    for (const Neighbor& f : found) {
+                        if (f.index == g || local[f.index] == UINT32_MAX) continue;
+                        outIdx[taken] = local[f.index];
+                        outD2[taken] = f.squaredDistance;
+                        if (++taken == k) break;
+                    }
+                    if (taken < k) {
+                        const std::lock_guard lock(farMutex);
+                        far.push_back(static_cast<std::uint32_t>(i));
+                    }
+                }
+            }
+        });
+        progress.report(static_cast<double>(end) / static_cast<double>(m), "neighbours");
+    }
+    if (!far.empty()) {
+        // Points whose members are nowhere near (a layer's point among the other layer's):
+        // a k-d tree of the subset alone finds them at once, where ever wider searches in the
+        // whole index would sort ever longer lists.
+        std::sort(far.begin(), far.end());
+        std::vector<Eigen::Vector3f> pts(m);
+        for (std::size_t i = 0; i < m; ++i) pts[i] = index.point(subset[i]);
+        const KnnIndex own{std::span<const Eigen::Vector3f>(pts)};
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, far.size(), 16), [&](const auto& range) {
+            std::vector<Neighbor> found;
+            for (std::size_t r = range.begin(); r != range.end(); ++r) {
+                const std::uint32_t i = far[r];
+                own.knn(pts[i], k + 1, found);
+                std::size_t taken = 0;
+                for (const Neighbor& f : found) {
+                    if (f.index == i || taken == k) continue;
+                    table.index[i * k + taken] = f.index;
+                    table.squaredDistance[i * k + taken] = f.squaredDistance;
+                    ++taken;
+                }
+            }
+        });
     }
     return table;
 }

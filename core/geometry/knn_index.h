@@ -68,6 +68,15 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
+// The k nearest neighbours of every point of `subset` among the subset's own points, with
+// rows in the subset's order and neighbours as positions in `subset` (a table as from a
+// KnnIndex built on the subset alone, without building one). `all` is index.allNeighbors(..)
+// over every indexed point: a row whose nearest points include k members of the subset gives
+// them as they are, the few others (points beside the subset's border) are searched again in
+// `index` with more neighbours until k members are found. k is clamped to subset.size() - 1.
+NeighborTable subsetNeighbors(const KnnIndex& index, const NeighborTable& all, std::span<const std::uint32_t> subset,
+                              std::size_t k, const Progress& progress = {});
+
 // Mean distance from each point to its nearest other point: the cloud's sample spacing, the
 // unit of the paper's merging rule and slice thickness.
 double meanSpacing(const NeighborTable& table);

@@ -64,20 +64,14 @@ struct Pass {
     std::vector<float> spacing;
 };
 
-// kNN and unsigned PCA normals of a subset of the points. `built`, when given, is an index of
-// exactly these points (step 1's, for a single pass over the whole cloud), searched instead of
-// building another.
-Pass preparePass(std::span<const Eigen::Vector3f> all, std::span<const std::uint32_t> subset, std::size_t k,
-                 const Progress& progress, const KnnIndex* built = nullptr) {
+// Unsigned PCA normals and local spacing of a subset of the points, whose neighbours (in the
+// subset's own indices) are given.
+Pass preparePass(std::span<const Eigen::Vector3f> all, std::span<const std::uint32_t> subset, NeighborTable knn,
+                 std::size_t k) {
     Pass pass;
     pass.points.resize(subset.size());
     for (std::size_t i = 0; i < subset.size(); ++i) pass.points[i] = all[subset[i]];
-    if (built) {
-        pass.knn = built->allNeighbors(k, progress);
-    } else {
-        const KnnIndex index(std::span<const Eigen::Vector3f>(pass.points));
-        pass.knn = index.allNeighbors(k, progress);
-    }
+    pass.knn = std::move(knn);
     PointCloud local(pass.points.size());
     for (std::size_t i = 0; i < pass.points.size(); ++i) local.setPosition(i, pass.points[i]);
     estimateNormals(local, pass.knn, NormalOptions{.k = k, .orientation = NormalOrientation::None});
@@ -108,13 +102,11 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     const std::vector<std::uint32_t> order = mortonOrder(cloud);
     std::vector<Eigen::Vector3f> input(cloud.size());
     for (std::size_t i = 0; i < cloud.size(); ++i) input[i] = cloud.position(order[i]);
-    // Three neighbours are enough to find duplicates and the mean spacing, which the layer
-    // decision needs; the k neighbours of step 1 are searched once that decision is made,
-    // for the whole cloud or for each layer.
+    // Step 1 once for the whole cloud: the duplicates and the mean spacing come from it, and so
+    // do the neighbours of every pass (a layer's rows are filtered from it, subsetNeighbors).
     std::optional<KnnIndex> index(std::in_place, std::span<const Eigen::Vector3f>(input));
-    NeighborTable knn = index->allNeighbors(3, progress.sub(0.0, 0.05));
-    report.meanSpacing = meanSpacing(knn);
-    const float tolerance = o.duplicateTolerance * static_cast<float>(report.meanSpacing);
+    NeighborTable knn = index->allNeighbors(o.k, progress.sub(0.0, 0.1));
+    const float tolerance = o.duplicateTolerance * static_cast<float>(meanSpacing(knn));
     std::vector<std::uint32_t> kept;
     kept.reserve(input.size());
     for (std::uint32_t i = 0; i < input.size(); ++i) {
@@ -125,16 +117,18 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
             if (nb[j] < i) duplicate = true;
         if (!duplicate) kept.push_back(i);
     }
-    knn = NeighborTable{};
     report.duplicatePoints = input.size() - kept.size();
     std::vector<Eigen::Vector3f> pts;
     if (report.duplicatePoints > 0) {
+        // Rare (scanners' overlaps are merged before this): search again without them.
         pts.resize(kept.size());
         for (std::size_t i = 0; i < kept.size(); ++i) pts[i] = input[kept[i]];
-        index.reset();  // built on the points with their duplicates
+        index.emplace(std::span<const Eigen::Vector3f>(pts));
+        knn = index->allNeighbors(o.k);
     } else {
         pts = std::move(input);
     }
+    report.meanSpacing = meanSpacing(knn);
     report.usedPoints = pts.size();
     const std::size_t n = pts.size();
     if (n < 3) throw InvalidArgument("reconstruction needs at least 3 distinct points");
@@ -178,29 +172,35 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         assembly.addPass(rings, subset, maxEdge, shared);
         report.secondsAssembly += since(tr);
     };
-    auto timedPrepare = [&](std::span<const std::uint32_t> subset, const Progress& p, const KnnIndex* built = nullptr) {
+    auto timedPrepare = [&](std::span<const std::uint32_t> subset, NeighborTable subsetKnn) {
         auto tn = Clock::now();
-        Pass pass = preparePass(pts, subset, o.k, p, built);
+        Pass pass = preparePass(pts, subset, std::move(subsetKnn), o.k);
         report.secondsNormals += since(tn);
         return pass;
+    };
+    // A layer's neighbours among its own points, from step 1's table.
+    auto layerNeighbours = [&](std::span<const std::uint32_t> subset, const Progress& p) {
+        auto tn = Clock::now();
+        NeighborTable table = subsetNeighbors(*index, knn, subset, o.k, p);
+        report.secondsNeighbours += since(tn);
+        return table;
     };
 
     if (!useLayers) {
         std::vector<std::uint32_t> all(n);
         std::iota(all.begin(), all.end(), 0u);
-        // A single pass over the whole cloud searches step 1's index again.
-        Pass pass = timedPrepare(all, progress.sub(0.15, 0.4), index ? &*index : nullptr);
         index.reset();
+        Pass pass = timedPrepare(all, std::move(knn));
         progress.throwIfCancelled();
         runPass(all, std::move(pass), progress.sub(0.4, 0.85));
     } else {
-        index.reset();
         std::vector<std::uint32_t> layer[2];
         for (std::uint32_t i = 0; i < n; ++i) layer[split.layer[i]].push_back(i);
         report.layerPoints[0] = layer[0].size();
         report.layerPoints[1] = layer[1].size();
         // Step 7: triangulate one layer.
-        runPass(layer[0], timedPrepare(layer[0], progress.sub(0.15, 0.3)), progress.sub(0.3, 0.5));
+        runPass(layer[0], timedPrepare(layer[0], layerNeighbours(layer[0], progress.sub(0.15, 0.2))),
+                progress.sub(0.2, 0.5));
         progress.throwIfCancelled();
         // Step 8: its border points join the other layer.
         const std::vector<std::uint32_t> border = assembly.borderVertices();
@@ -215,7 +215,10 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         second.insert(second.end(), border.begin(), border.end());
         std::sort(second.begin(), second.end());
         // Step 9: triangulate it and complete the surface.
-        runPass(second, timedPrepare(second, progress.sub(0.5, 0.65)), progress.sub(0.65, 0.85));
+        NeighborTable secondKnn = layerNeighbours(second, progress.sub(0.5, 0.55));
+        index.reset();
+        knn = NeighborTable{};
+        runPass(second, timedPrepare(second, std::move(secondKnn)), progress.sub(0.55, 0.85));
     }
     progress.throwIfCancelled();
     auto tc = Clock::now();

@@ -1,5 +1,7 @@
 #include "geometry/knn_index.h"
 
+#include "base/error.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -105,4 +107,55 @@ TEST(KnnIndex, MeanSpacingOfAGridIsItsPitch) {
         for (int j = 0; j < 40; ++j) c.addPoint({0.25f * i, 0.25f * j, 0.f});
     const NeighborTable t = KnnIndex(c).allNeighbors(4);
     EXPECT_NEAR(meanSpacing(t), 0.25, 1e-6);
+}
+
+namespace {
+
+// A subset's table from the whole cloud's must equal the table of an index built on the
+// subset alone (distances compared: equal distances may come in either order).
+void expectSameAsOwnIndex(const PointCloud& c, const std::vector<std::uint32_t>& subset, std::size_t k) {
+    const KnnIndex index(c);
+    const NeighborTable all = index.allNeighbors(k);
+    const NeighborTable got = subsetNeighbors(index, all, subset, k);
+    std::vector<Eigen::Vector3f> pts;
+    for (std::uint32_t g : subset) pts.push_back(c.position(g));
+    const NeighborTable want = KnnIndex(std::span<const Eigen::Vector3f>(pts)).allNeighbors(k);
+    ASSERT_EQ(got.k, want.k);
+    ASSERT_EQ(got.pointCount(), subset.size());
+    for (std::size_t i = 0; i < subset.size(); ++i)
+        for (std::size_t j = 0; j < got.k; ++j) {
+            ASSERT_FLOAT_EQ(got.squaredDistances(i)[j], want.squaredDistances(i)[j]) << "row " << i;
+            const std::uint32_t n = got.neighbors(i)[j];
+            ASSERT_LT(n, subset.size());
+            EXPECT_FLOAT_EQ((pts[n] - pts[i]).squaredNorm(), got.squaredDistances(i)[j]);
+        }
+}
+
+}  // namespace
+
+TEST(KnnIndex, SubsetNeighboursOfHalfASpaceAreTheSubsetsOwn) {
+    const PointCloud c = randomCloud(4000, 3);
+    std::vector<std::uint32_t> below;  // a layer: the points on one side of a plane
+    for (std::uint32_t i = 0; i < c.size(); ++i)
+        if (c.position(i).z() + 0.3f * c.position(i).x() < 1.f) below.push_back(i);
+    expectSameAsOwnIndex(c, below, 12);
+}
+
+TEST(KnnIndex, SubsetNeighboursOfScatteredMembersAreTheSubsetsOwn) {
+    // Every 40th point: its members are far beyond the whole cloud's nearest points, the case
+    // that a wider search of the whole index cannot serve.
+    const PointCloud c = randomCloud(4000, 4);
+    std::vector<std::uint32_t> sparse;
+    for (std::uint32_t i = 0; i < c.size(); i += 40) sparse.push_back(i);
+    expectSameAsOwnIndex(c, sparse, 8);
+}
+
+TEST(KnnIndex, SubsetNeighboursClampKAndRejectAForeignTable) {
+    const PointCloud c = randomCloud(100, 5);
+    const KnnIndex index(c);
+    const NeighborTable all = index.allNeighbors(6);
+    const std::vector<std::uint32_t> three{4, 50, 90};
+    EXPECT_EQ(subsetNeighbors(index, all, three, 6).k, 2u);
+    const NeighborTable other = KnnIndex(randomCloud(50, 6)).allNeighbors(6);
+    EXPECT_THROW(subsetNeighbors(index, other, three, 6), InvalidArgument);
 }
