@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "base/allocator.h"
 #include "base/error.h"
 #include "cli/command.h"
 
@@ -13,6 +14,7 @@
 
 int main(int argc, char** argv) {
     using namespace lithoscan;
+    keepFreedMemoryForReuse();
     CLI::App app{"lithoscan-cli: scan, reconstruct and measure stone tools without a window"};
     app.name("lithoscan-cli");
     app.set_version_flag("--version", std::string("lithoscan-cli ") + LITHOSCAN_VERSION);

@@ -29,6 +29,7 @@
 
 #include "bench_support_child.h"
 #include "bench_support_table.h"
+#include "base/allocator.h"
 #include "geometry/knn_index.h"
 #include "geometry/spatial_order.h"
 #include "mesh/mesh_stats.h"
@@ -544,6 +545,8 @@ Options parseOptions(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // The executables' allocator policy (base/allocator.h), for Lithoscan and PCL alike.
+    keepFreedMemoryForReuse();
     const Options o = parseOptions(argc, argv);
 #ifdef LITHOSCAN_WITH_PCL
     constexpr bool pclBuilt = true;
