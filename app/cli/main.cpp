@@ -14,7 +14,7 @@
 
 int main(int argc, char** argv) {
     using namespace lithoscan;
-    keepFreedMemoryForReuse();
+    configureProcessMemory(argv);
     CLI::App app{"lithoscan-cli: scan, reconstruct and measure stone tools without a window"};
     app.name("lithoscan-cli");
     app.set_version_flag("--version", std::string("lithoscan-cli ") + LITHOSCAN_VERSION);

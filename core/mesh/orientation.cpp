@@ -115,9 +115,21 @@ OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, const 
     return report;
 }
 
+namespace {
+std::vector<Eigen::Vector3f> positionsOf(const PointCloud& c) {
+    std::vector<Eigen::Vector3f> p(c.size());
+    for (std::size_t i = 0; i < c.size(); ++i) p[i] = c.position(i);
+    return p;
+}
+}  // namespace
+
 void orientOutward(IndexedMesh& mesh, std::span<const Eigen::Vector3f> ref) {
-    auto& faces = mesh.triangles;
-    const std::size_t nv = mesh.vertices.size();
+    orientOutward(positionsOf(mesh.vertices), mesh.triangles, ref);
+}
+
+void orientOutward(std::span<const Eigen::Vector3f> positions, std::vector<Triangle>& faces,
+                   std::span<const Eigen::Vector3f> ref) {
+    const std::size_t nv = positions.size();
     // Parts: faces connected through shared vertices (union-find).
     std::vector<std::uint32_t> parent(nv);
     for (std::uint32_t v = 0; v < nv; ++v) parent[v] = v;
@@ -140,7 +152,7 @@ void orientOutward(IndexedMesh& mesh, std::span<const Eigen::Vector3f> ref) {
     std::vector<Eigen::Vector3d> centroid(parts, Eigen::Vector3d::Zero());
     std::vector<double> area(parts, 0.0), score(parts, 0.0);
     // Explicit return type: an Eigen expression of the temporary position would dangle.
-    auto corner = [&](const Triangle& t, int k) -> Eigen::Vector3d { return mesh.vertices.position(t[k]).cast<double>(); };
+    auto corner = [&](const Triangle& t, int k) -> Eigen::Vector3d { return positions[t[k]].cast<double>(); };
     for (std::size_t f = 0; f < faces.size(); ++f) {
         const Triangle& t = faces[f];
         const double a = 0.5 * (corner(t, 1) - corner(t, 0)).cross(corner(t, 2) - corner(t, 0)).norm();
@@ -170,17 +182,23 @@ OrientationReport orientFaces(IndexedMesh& mesh, std::span<const Eigen::Vector3f
 }
 
 void computeVertexNormals(IndexedMesh& mesh) {
+    const std::vector<Eigen::Vector3f> normals = vertexNormals(positionsOf(mesh.vertices), mesh.triangles);
     PointCloud& v = mesh.vertices;
     v.enableNormals();
-    std::vector<Eigen::Vector3f> acc(v.size(), Eigen::Vector3f::Zero());
-    for (const Triangle& t : mesh.triangles) {
-        const Eigen::Vector3f n = (v.position(t[1]) - v.position(t[0])).cross(v.position(t[2]) - v.position(t[0]));
+    for (std::size_t i = 0; i < v.size(); ++i) v.setNormal(i, normals[i]);
+}
+
+std::vector<Eigen::Vector3f> vertexNormals(std::span<const Eigen::Vector3f> p, const std::vector<Triangle>& faces) {
+    std::vector<Eigen::Vector3f> acc(p.size(), Eigen::Vector3f::Zero());
+    for (const Triangle& t : faces) {
+        const Eigen::Vector3f n = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
         for (std::uint32_t i : t) acc[i] += n;
     }
-    for (std::size_t i = 0; i < v.size(); ++i) {
-        const float len = acc[i].norm();
-        v.setNormal(i, len > 0 ? Eigen::Vector3f(acc[i] / len) : Eigen::Vector3f::UnitZ());
+    for (Eigen::Vector3f& a : acc) {
+        const float len = a.norm();
+        a = len > 0 ? Eigen::Vector3f(a / len) : Eigen::Vector3f::UnitZ();
     }
+    return acc;
 }
 
 }  // namespace lithoscan

@@ -46,6 +46,8 @@ OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, const 
 
 // Turns each connected part of an already consistent mesh outward (see orientFaces).
 void orientOutward(IndexedMesh& mesh, std::span<const Eigen::Vector3f> referenceNormals = {});
+void orientOutward(std::span<const Eigen::Vector3f> positions, std::vector<Triangle>& faces,
+                   std::span<const Eigen::Vector3f> referenceNormals = {});
 
 // Outward means: where `referenceNormals` (one per vertex, e.g. oriented towards the head that
 // saw the point) are given, the side they favour; otherwise the side that makes the part's
@@ -53,7 +55,9 @@ void orientOutward(IndexedMesh& mesh, std::span<const Eigen::Vector3f> reference
 // artifact.
 OrientationReport orientFaces(IndexedMesh& mesh, std::span<const Eigen::Vector3f> referenceNormals = {});
 
-// Area-weighted vertex normals from the faces (enables the vertex normal channel).
+// Area-weighted vertex normals from the faces (enables the vertex normal channel); a vertex
+// without faces gets +z.
 void computeVertexNormals(IndexedMesh& mesh);
+std::vector<Eigen::Vector3f> vertexNormals(std::span<const Eigen::Vector3f> positions, const std::vector<Triangle>& faces);
 
 }  // namespace lithoscan

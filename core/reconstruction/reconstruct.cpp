@@ -231,15 +231,31 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     report.openGapsNotSimple = assembly.counts().loopsNotSimple;
     report.openGapsNotFitting = assembly.counts().loopsNotFitting;
 
-    IndexedMesh mesh;
-    mesh.triangles = assembly.takeTriangles();
-    if (mesh.triangles.empty())
+    std::vector<Triangle> faces = assembly.takeTriangles();
+    if (faces.empty())
         throw InvalidArgument("reconstruction found no surface in " + std::to_string(n) +
                               " points: they are collinear, too few, or too unevenly spaced for mu = " +
                               std::to_string(o.mu));
-    // Back to the cloud's own order: vertex i is point i (less the merged duplicates).
+    // The cloud's index of each used point.
     std::vector<std::uint32_t> original(kept.size());
     for (std::size_t j = 0; j < kept.size(); ++j) original[j] = order[kept[j]];
+
+    // Orientation, still in Morton order where the faces' corners are close in memory: the
+    // assembly made the faces consistent; each part is turned outward (towards the heads
+    // where known), and the vertex normals follow.
+    t = Clock::now();
+    std::vector<Eigen::Vector3f> reference;
+    if (cloud.hasHeads() &&
+        std::none_of(cloud.heads().begin(), cloud.heads().end(), [](Head h) { return h == Head::Unknown; })) {
+        reference.resize(n);
+        for (std::size_t i = 0; i < n; ++i) reference[i] = headViewDirection(cloud.head(original[i]));
+    }
+    orientOutward(pts, faces, reference);
+    const std::vector<Eigen::Vector3f> normals = vertexNormals(pts, faces);
+    report.secondsOrientation = since(t);
+
+    // Back to the cloud's own order: vertex i is point i (less the merged duplicates).
+    IndexedMesh mesh;
     if (report.duplicatePoints > 0) {
         std::vector<std::uint32_t> sortedOriginal = original;
         std::sort(sortedOriginal.begin(), sortedOriginal.end());
@@ -250,21 +266,11 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     } else {
         mesh.vertices = cloud.clone();
     }
-    for (Triangle& tri : mesh.triangles)
+    for (Triangle& tri : faces)
         for (std::uint32_t& v : tri) v = original[v];
-    mesh.vertices.dropNormals();
-
-    // Orientation: consistent across edges, then outward (towards the heads where known).
-    t = Clock::now();
-    std::vector<Eigen::Vector3f> reference;
-    const PointCloud& v = mesh.vertices;
-    if (v.hasHeads() && std::none_of(v.heads().begin(), v.heads().end(), [](Head h) { return h == Head::Unknown; })) {
-        reference.resize(v.size());
-        for (std::size_t i = 0; i < v.size(); ++i) reference[i] = headViewDirection(v.head(i));
-    }
-    orientOutward(mesh, reference);  // the assembly made the faces consistent
-    computeVertexNormals(mesh);
-    report.secondsOrientation = since(t);
+    mesh.triangles = std::move(faces);
+    mesh.vertices.enableNormals();
+    for (std::size_t i = 0; i < n; ++i) mesh.vertices.setNormal(original[i], normals[i]);
     report.triangles = mesh.triangles.size();
     report.secondsTotal = since(t0);
     progress.report(1.0, "reconstruction");

@@ -545,8 +545,8 @@ Options parseOptions(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    // The executables' allocator policy (base/allocator.h), for Lithoscan and PCL alike.
-    keepFreedMemoryForReuse();
+    // The executables' memory policy (base/allocator.h), for Lithoscan and PCL alike.
+    configureProcessMemory(argv);
     const Options o = parseOptions(argc, argv);
 #ifdef LITHOSCAN_WITH_PCL
     constexpr bool pclBuilt = true;
