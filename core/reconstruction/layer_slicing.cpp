@@ -1,10 +1,14 @@
 #include "reconstruction/layer_slicing.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
 #include <Eigen/Eigenvalues>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 namespace lithoscan {
 namespace {
@@ -35,6 +39,48 @@ bool endAngle(const std::vector<SlicePoint>& pts, const std::vector<std::uint8_t
     return true;
 }
 
+// Steps 3-6 in one slice: writes the side and the slice's length of each of its points, and
+// the margin angles at its ends (-1 where not measured).
+void splitSlice(std::vector<SlicePoint>& slice, float spacing, const LayerSlicingOptions& o, bool measureEnds,
+                std::vector<std::uint8_t>& layer, std::vector<float>& span, std::array<float, 2>& ends) {
+    const std::size_t m = slice.size();
+    // Step 3: order by the second coordinate.
+    std::sort(slice.begin(), slice.end(), [](const SlicePoint& a, const SlicePoint& b) {
+        return a.s != b.s ? a.s < b.s : a.index < b.index;
+    });
+    // Steps 4-5: subsets, mass centres, polyline from the first to the last point.
+    const std::size_t k = std::max(o.minSubsetPoints, (m + o.subsetsPerSlice - 1) / o.subsetsPerSlice);
+    std::vector<Eigen::Vector2f> line;
+    line.emplace_back(slice.front().s, slice.front().t);
+    for (std::size_t b = 0; b < m; b += k) {
+        const std::size_t e = std::min(m, b + k);
+        Eigen::Vector2f c = Eigen::Vector2f::Zero();
+        for (std::size_t j = b; j < e; ++j) c += Eigen::Vector2f(slice[j].s, slice[j].t);
+        line.push_back(c / static_cast<float>(e - b));
+    }
+    line.emplace_back(slice.back().s, slice.back().t);
+    // Step 6: the side of the polyline (it is monotone in s, so interpolate t at s).
+    std::size_t seg = 0;
+    for (const SlicePoint& p : slice) {
+        while (seg + 2 < line.size() && line[seg + 1].x() < p.s) ++seg;
+        const Eigen::Vector2f& a = line[seg];
+        const Eigen::Vector2f& b = line[seg + 1];
+        const float w = b.x() > a.x() ? std::clamp((p.s - a.x()) / (b.x() - a.x()), 0.f, 1.f) : 0.5f;
+        const float mid = a.y() + w * (b.y() - a.y());
+        layer[p.index] = p.t >= mid ? 0 : 1;
+        span[p.index] = slice.back().s - slice.front().s;
+    }
+    // Margin angle at both ends.
+    float deg = 0.f;
+    const float radius = o.marginProbeFactor * spacing;
+    // Only slices much wider than the probe: across a narrow slice (the rounded end of an
+    // artifact) the probe would take the whole section for a sharp corner.
+    if (measureEnds && m >= 12 && slice.back().s - slice.front().s > 4.f * radius) {
+        if (endAngle(slice, layer, slice.front(), radius, deg)) ends[0] = deg;
+        if (endAngle(slice, layer, slice.back(), radius, deg)) ends[1] = deg;
+    }
+}
+
 // Steps 2-6 with the given axes: slices across sliceAxis, ordered along secondAxis, sides told
 // along thicknessAxis. Writes each point's layer and the length of its slice; collects the
 // margin angles at the slices' ends when asked. Returns the number of slices.
@@ -59,46 +105,18 @@ std::size_t sliceAndSplit(std::span<const Eigen::Vector3f> points, const Eigen::
         slices[k].push_back({d.dot(secondAxis), d.dot(thicknessAxis), static_cast<std::uint32_t>(i)});
     }
 
-    std::vector<Eigen::Vector2f> line;
-    for (auto& slice : slices) {
-        const std::size_t m = slice.size();
-        if (m == 0) continue;
-        // Step 3: order by the second coordinate.
-        std::sort(slice.begin(), slice.end(), [](const SlicePoint& a, const SlicePoint& b) {
-            return a.s != b.s ? a.s < b.s : a.index < b.index;
-        });
-        // Steps 4-5: subsets, mass centres, polyline from the first to the last point.
-        const std::size_t k = std::max(o.minSubsetPoints, (m + o.subsetsPerSlice - 1) / o.subsetsPerSlice);
-        line.clear();
-        line.emplace_back(slice.front().s, slice.front().t);
-        for (std::size_t b = 0; b < m; b += k) {
-            const std::size_t e = std::min(m, b + k);
-            Eigen::Vector2f c = Eigen::Vector2f::Zero();
-            for (std::size_t j = b; j < e; ++j) c += Eigen::Vector2f(slice[j].s, slice[j].t);
-            line.push_back(c / static_cast<float>(e - b));
-        }
-        line.emplace_back(slice.back().s, slice.back().t);
-        // Step 6: the side of the polyline (it is monotone in s, so interpolate t at s).
-        std::size_t seg = 0;
-        for (const SlicePoint& p : slice) {
-            while (seg + 2 < line.size() && line[seg + 1].x() < p.s) ++seg;
-            const Eigen::Vector2f& a = line[seg];
-            const Eigen::Vector2f& b = line[seg + 1];
-            const float w = b.x() > a.x() ? std::clamp((p.s - a.x()) / (b.x() - a.x()), 0.f, 1.f) : 0.5f;
-            const float mid = a.y() + w * (b.y() - a.y());
-            layer[p.index] = p.t >= mid ? 0 : 1;
-            span[p.index] = slice.back().s - slice.front().s;
-        }
-        // Margin angle at both ends.
-        float deg = 0.f;
-        const float radius = o.marginProbeFactor * spacing;
-        // Only slices much wider than the probe: across a narrow slice (the rounded end of an
-        // artifact) the probe would take the whole section for a sharp corner.
-        if (angles && m >= 12 && slice.back().s - slice.front().s > 4.f * radius) {
-            if (endAngle(slice, layer, slice.front(), radius, deg)) angles->push_back(deg);
-            if (endAngle(slice, layer, slice.back(), radius, deg)) angles->push_back(deg);
-        }
-    }
+    // Slices are independent (each writes only its own points): in parallel, with the margin
+    // angles kept per slice and gathered in slice order, so the result is the same on any
+    // number of threads.
+    std::vector<std::array<float, 2>> sliceAngles(count, {-1.f, -1.f});
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 8), [&](const auto& range) {
+        for (std::size_t si = range.begin(); si != range.end(); ++si)
+            if (!slices[si].empty()) splitSlice(slices[si], spacing, o, angles != nullptr, layer, span, sliceAngles[si]);
+    });
+    if (angles)
+        for (const auto& a : sliceAngles)
+            for (float d : a)
+                if (d >= 0.f) angles->push_back(d);
     return count;
 }
 
@@ -136,10 +154,15 @@ LayerSplit splitIntoLayers(std::span<const Eigen::Vector3f> points, float spacin
     std::vector<float> angles;
     std::vector<std::uint8_t> layerAcross(n, 0);
     std::vector<float> spanAlong(n, 0.f), spanAcross(n, 0.f);
-    split.slices = sliceAndSplit(points, origin, split.sliceAxis, split.secondAxis, split.thicknessAxis, spacing, o,
-                                 split.layer, spanAlong, &angles);
-    sliceAndSplit(points, origin, split.secondAxis, split.sliceAxis, split.thicknessAxis, spacing, o, layerAcross,
-                  spanAcross, nullptr);
+    tbb::parallel_invoke(
+        [&] {
+            split.slices = sliceAndSplit(points, origin, split.sliceAxis, split.secondAxis, split.thicknessAxis,
+                                         spacing, o, split.layer, spanAlong, &angles);
+        },
+        [&] {
+            sliceAndSplit(points, origin, split.secondAxis, split.sliceAxis, split.thicknessAxis, spacing, o,
+                          layerAcross, spanAcross, nullptr);
+        });
     for (std::size_t i = 0; i < n; ++i)
         if (spanAcross[i] > spanAlong[i]) split.layer[i] = layerAcross[i];
     split.measuredEnds = angles.size();
