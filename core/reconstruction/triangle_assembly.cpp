@@ -11,18 +11,11 @@
 #include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 namespace lithoscan {
 namespace {
 
 constexpr float kTwoPi = 2.f * std::numbers::pi_v<float>;
-
-struct Proposal {
-    Triangle t;  // sorted vertex ids
-    bool operator<(const Proposal& o) const noexcept { return t < o.t; }
-    bool operator==(const Proposal& o) const noexcept { return t == o.t; }
-};
 
 Triangle sorted(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     if (a > b) std::swap(a, b);
@@ -128,50 +121,74 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
     auto allShared = [&](const Triangle& t) {
         return !shared.empty() && shared[t[0]] && shared[t[1]] && shared[t[2]];
     };
-    // Gather every vertex's proposals in block order (deterministic), then count agreement.
-    const std::size_t block = 8192;
-    const std::size_t blocks = (n + block - 1) / block;
-    std::vector<std::vector<Proposal>> parts(blocks);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
-        for (std::size_t blk = r.begin(); blk != r.end(); ++blk) {
-            auto& out = parts[blk];
-            for (std::size_t i = blk * block, end = std::min(n, i + block); i < end; ++i) {
-                const auto ring = rings.ring(i);
-                const auto open = rings.open(i);
-                for (std::size_t j = 0; j < ring.size(); ++j) {
-                    if (open[j]) continue;
-                    out.push_back({sorted(toGlobal[i], toGlobal[ring[j]], toGlobal[ring[(j + 1) % ring.size()]])});
-                }
-            }
+    // Gopi's agreement, counted where the proposals are: the triangle that p proposes from
+    // two consecutive ring neighbours a and b has a vote from a when p and b are consecutive
+    // in a's ring, and likewise from b. Of its proposers the one with the lowest index
+    // reports it, so each triangle is reported once, and blocks of points are gathered in
+    // order: the result does not depend on the thread count.
+    auto joins = [&](std::uint32_t q, std::uint32_t x, std::uint32_t y) {
+        const auto ring = rings.ring(q);
+        const auto open = rings.open(q);
+        const std::size_t m = ring.size();
+        for (std::size_t j = 0; j < m; ++j) {
+            if (ring[j] != x) continue;
+            const std::size_t next = (j + 1) % m, prev = (j + m - 1) % m;
+            return (ring[next] == y && !open[j]) || (ring[prev] == y && !open[prev]);
         }
-    });
-    std::vector<Proposal> all;
-    std::size_t total = 0;
-    for (const auto& p : parts) total += p.size();
-    all.reserve(total);
-    for (auto& p : parts) {
-        all.insert(all.end(), p.begin(), p.end());
-        std::vector<Proposal>().swap(p);
-    }
-    counts_.proposed += all.size();
-    tbb::parallel_sort(all.begin(), all.end());
-
-    std::vector<std::uint8_t> touched(vertexFaces_.size(), 0);
-    for (std::size_t v = 0; v < vertexFaces_.size(); ++v) touched[v] = vertexFaces_[v].empty() ? 0 : 1;
+        return false;
+    };
     struct Voted {
         Triangle t;
         std::uint8_t votes;
         float longest;
     };
+    struct Part {
+        std::vector<Triangle> three;
+        std::vector<Voted> two, one;
+        std::size_t proposed = 0;
+    };
+    const std::size_t block = 8192;
+    const std::size_t blocks = (n + block - 1) / block;
+    std::vector<Part> parts(blocks);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+        for (std::size_t blk = r.begin(); blk != r.end(); ++blk) {
+            Part& out = parts[blk];
+            for (std::uint32_t i = static_cast<std::uint32_t>(blk * block), end = static_cast<std::uint32_t>(std::min(n, (blk + 1) * block)); i < end; ++i) {
+                const auto ring = rings.ring(i);
+                const auto open = rings.open(i);
+                const std::size_t m = ring.size();
+                for (std::size_t j = 0; j < m; ++j) {
+                    if (open[j] || (m == 2 && j == 1)) continue;  // a ring of two proposes once
+                    ++out.proposed;
+                    const std::uint32_t a = ring[j], b = ring[(j + 1) % m];
+                    const bool byA = joins(a, i, b), byB = joins(b, i, a);
+                    // Reported by its first proposer in the pass's order, which is the points'.
+                    if ((byA && a < i) || (byB && b < i)) continue;
+                    const Triangle t = sorted(toGlobal[i], toGlobal[a], toGlobal[b]);
+                    const int votes = 1 + int(byA) + int(byB);
+                    if (votes == 3) out.three.push_back(t);
+                    else (votes == 2 ? out.two : out.one).push_back({t, static_cast<std::uint8_t>(votes), longestEdge(points_, t)});
+                }
+            }
+        }
+    });
+
+    std::vector<std::uint8_t> touched(vertexFaces_.size(), 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertexFaces_.size(), 16384), [&](const auto& r) {
+        for (std::size_t v = r.begin(); v != r.end(); ++v) touched[v] = vertexFaces_[v].empty() ? 0 : 1;
+    });
     std::vector<Voted> two, one;
-    for (std::size_t i = 0; i < all.size();) {
-        std::size_t j = i + 1;
-        while (j < all.size() && all[j] == all[i]) ++j;
-        const Triangle& t = all[i].t;
-        const std::size_t votes = j - i;
-        if (allShared(t)) {
-            ++counts_.rejected;
-        } else if (votes >= 3) {
+    std::size_t threes = 0;
+    for (const Part& p : parts) threes += p.three.size();
+    faces_.reserve(faces_.size() + threes);
+    facePass_.reserve(faces_.size() + threes);
+    for (Part& p : parts) {
+        counts_.proposed += p.proposed;
+        for (const Triangle& t : p.three) {
+            if (allShared(t)) {
+                ++counts_.rejected;
+                continue;
+            }
             // Consecutive in all three rings: no two such triangles overlap at a vertex or
             // share an edge with a third, so only vertices that an earlier pass gave faces
             // need the test.
@@ -182,14 +199,18 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
             } else {
                 ++counts_.rejected;
             }
-        } else if (votes == 2) {
-            two.push_back({t, 2, longestEdge(points_, t)});
-        } else {
-            one.push_back({t, 1, longestEdge(points_, t)});
         }
-        i = j;
+        for (const Voted& v : p.two) {
+            if (allShared(v.t)) ++counts_.rejected;
+            else two.push_back(v);
+        }
+        for (const Voted& v : p.one) {
+            if (allShared(v.t)) ++counts_.rejected;
+            else one.push_back(v);
+        }
+        std::vector<Triangle>().swap(p.three);
     }
-    std::vector<Proposal>().swap(all);
+    std::vector<Part>().swap(parts);
     auto byShortest = [](const Voted& a, const Voted& b) {
         return a.longest != b.longest ? a.longest < b.longest : a.t < b.t;
     };
@@ -465,16 +486,16 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
         const std::int64_t f = faceWith(b, a);
         if (f < 0) return false;
         const Triangle& t = faces_[f];
-        const Eigen::Vector3f m = (points_[t[1]] - points_[t[0]]).cross(points_[t[2]] - points_[t[0]]);
-        return n.dot(m) < -0.5f * n.norm() * m.norm();  // more than 120 degrees of turn
+        const Eigen::Vector3f other = (points_[t[1]] - points_[t[0]]).cross(points_[t[2]] - points_[t[0]]);
+        return n.dot(other) < -0.5f * n.norm() * other.norm();  // more than 120 degrees of turn
     };
     auto area = [&](std::size_t i, std::size_t j, std::size_t k) {
         const Eigen::Vector3f n = (points_[loop[j]] - points_[loop[i]]).cross(points_[loop[k]] - points_[loop[i]]);
-        float cost = 0.5f * n.norm();
+        float a = 0.5f * n.norm();
         const bool fold = (j == i + 1 && foldsAt(loop[i], loop[j], n)) || (k == j + 1 && foldsAt(loop[j], loop[k], n)) ||
                           (i == 0 && k == m - 1 && foldsAt(loop[k], loop[i], n));
-        if (fold) cost += 1e6f;  // only when nothing else closes the loop
-        return cost;
+        if (fold) a += 1e6f;  // only when nothing else closes the loop
+        return a;
     };
     for (std::size_t len = 2; len < m; ++len)
         for (std::size_t i = 0; i + len < m; ++i) {

@@ -6,6 +6,8 @@
 
 #include <ostream>
 
+#include <tbb/task_arena.h>
+
 #include "mesh/mesh_stats.h"
 #include "mesh/surface_distance.h"
 #include "synthetic/scan_sampler.h"
@@ -120,6 +122,24 @@ TEST(ToolReconstruction, SameInputSameMeshWhateverTheOrder) {
     EXPECT_EQ(c.vertices.position(0), scan.cloud.position(reversed[0]));
     EXPECT_EQ(computeMeshStats(c).boundaryLoops, 0u);
     EXPECT_NEAR(static_cast<double>(c.triangles.size()), static_cast<double>(a.triangles.size()), 0.001 * a.triangles.size());
+}
+
+TEST(ToolReconstruction, SameMeshOnAnyNumberOfThreads) {
+    // A knife takes layers, gap closing and every parallel stage; one thread and four must
+    // give the very same faces and normals.
+    synth::ToolOptions tool;
+    tool.type = synth::ToolType::Knife;
+    tool.length = 40;
+    const synth::SampledCloud scan = synth::sampleScan(synth::makeStoneTool(tool).mesh, {.spacing = 0.2, .noise = 0.02});
+    auto on = [&](int threads) {
+        tbb::task_arena arena(threads);
+        return arena.execute([&] { return reconstruct(scan.cloud); });
+    };
+    const IndexedMesh one = on(1), four = on(4);
+    ASSERT_GT(one.triangles.size(), 1000u);
+    EXPECT_EQ(one.triangles, four.triangles);
+    ASSERT_TRUE(one.vertices.hasNormals() && four.vertices.hasNormals());
+    for (std::size_t i = 0; i < one.vertices.size(); ++i) ASSERT_EQ(one.vertices.normal(i), four.vertices.normal(i)) << i;
 }
 
 TEST(ToolReconstruction, UnscannedUndersideStaysOpen) {
