@@ -167,16 +167,22 @@ NeighborTable subsetNeighbors(const KnnIndex& index, const NeighborTable& all, s
                     outD2[taken] = d2[j];
                     ++taken;
                 }
-                // Members are missing from the row (a point beside the subset's border): search
-                // wider; the few that still lack members are searched below.
+                // Members are missing from the row (a point beside the subset's border): every
+                // point in a ball twice, then four and eight times as wide as the row's reach
+                // (sorted, so the first k members are the nearest); the few points whose members
+                // are farther still are searched below.
                 if (taken < k) {
-                    index.knn(index.point(g), std::max(4 * k, 2 * all.k) + 1, found);
-                    taken = 0;
-                    for (const Neighbor& f : found) {
-                        if (f.index == g || local[f.index] == UINT32_MAX) continue;
-                        outIdx[taken] = local[f.index];
-                        outD2[taken] = f.squaredDistance;
-                        if (++taken == k) break;
+                    float reach = std::sqrt(d2.empty() ? 0.f : d2.back());
+                    if (!(reach > 0.f)) reach = std::sqrt(index.nearest(index.point(g)).squaredDistance);
+                    for (int widen = 1; widen <= 3 && taken < k && reach > 0.f; ++widen) {
+                        index.radius(index.point(g), reach * static_cast<float>(1 << widen), found);
+                        taken = 0;
+                        for (const Neighbor& f : found) {
+                            if (f.index == g || local[f.index] == UINT32_MAX) continue;
+                            outIdx[taken] = local[f.index];
+                            outD2[taken] = f.squaredDistance;
+                            if (++taken == k) break;
+                        }
                     }
                     if (taken < k) {
                         const std::lock_guard lock(farMutex);

@@ -236,16 +236,23 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
 }
 
 std::vector<std::uint32_t> TriangleAssembly::borderVertices() const {
+    // Each vertex looks at its own fan: in parallel blocks, joined in order.
+    const std::size_t nv = vertexFaces_.size(), block = 16384;
+    std::vector<std::vector<std::uint32_t>> parts((nv + block - 1) / block);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts.size(), 1), [&](const auto& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b)
+            for (auto v = static_cast<std::uint32_t>(b * block), end = static_cast<std::uint32_t>(std::min(nv, (b + 1) * block)); v < end; ++v) {
+                bool border = false;
+                for (std::uint32_t f : vertexFaces_[v]) {
+                    for (std::uint32_t w : faces_[f])
+                        if (w != v && edgeFaces(v, w) == 1) border = true;
+                    if (border) break;
+                }
+                if (border) parts[b].push_back(v);
+            }
+    });
     std::vector<std::uint32_t> out;
-    for (std::uint32_t v = 0; v < vertexFaces_.size(); ++v) {
-        bool border = false;
-        for (std::uint32_t f : vertexFaces_[v]) {
-            for (std::uint32_t w : faces_[f])
-                if (w != v && edgeFaces(v, w) == 1) border = true;
-            if (border) break;
-        }
-        if (border) out.push_back(v);
-    }
+    for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
     return out;
 }
 
