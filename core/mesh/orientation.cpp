@@ -1,7 +1,8 @@
 #include "mesh/orientation.h"
 
+#include "base/error.h"
+
 #include <algorithm>
-#include <queue>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -51,8 +52,69 @@ OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces) {
     return makeOrientationConsistent(faces, faceAdjacency(faces));
 }
 
-OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, const FaceAdjacency& adjacency) {
+namespace {
+
+// Agreeing faces run their shared edge in opposite directions.
+bool sharedEdgeAgrees(const Triangle& a, const Triangle& b) {
+    for (int k = 0; k < 3; ++k) {
+        const std::uint32_t x = a[k], y = a[(k + 1) % 3];
+        const bool hasX = std::find(b.begin(), b.end(), x) != b.end();
+        const bool hasY = std::find(b.begin(), b.end(), y) != b.end();
+        if (hasX && hasY) return runs(b, y, x);
+    }
+    return true;
+}
+
+// Breadth-first over each part, flipping faces to agree with the one they were reached from;
+// then the edges whose faces still disagree, and the borders as directed half-edges.
+// `forNeighbours(f, visit)` calls visit(g) for each face g across an edge of f.
+template <class ForNeighbours, class ForPairs>
+OrientationReport orientByFlooding(std::vector<Triangle>& faces, ForNeighbours forNeighbours, ForPairs forPairs,
+                                   const std::vector<FaceAdjacency::Single>& single) {
     OrientationReport report;
+    const std::size_t nf = faces.size();
+    std::vector<char> seen(nf, 0);
+    std::vector<std::uint32_t> queue;
+    queue.reserve(1024);
+    for (std::uint32_t seed = 0; seed < nf; ++seed) {
+        if (seen[seed]) continue;
+        ++report.components;
+        seen[seed] = 1;
+        queue.assign({seed});
+        for (std::size_t head = 0; head < queue.size(); ++head) {
+            const std::uint32_t f = queue[head];
+            forNeighbours(f, [&](std::uint32_t g) {
+                if (seen[g]) return;
+                seen[g] = 1;
+                if (!sharedEdgeAgrees(faces[f], faces[g])) {
+                    std::swap(faces[g][1], faces[g][2]);
+                    ++report.flippedFaces;
+                }
+                queue.push_back(g);
+            });
+        }
+    }
+    forPairs([&](std::uint32_t a, std::uint32_t b) {
+        if (!sharedEdgeAgrees(faces[a], faces[b])) {
+            ++report.conflictingEdges;
+            report.conflictingFaces.push_back(a);
+            report.conflictingFaces.push_back(b);
+        }
+    });
+    std::sort(report.conflictingFaces.begin(), report.conflictingFaces.end());
+    report.conflictingFaces.erase(std::unique(report.conflictingFaces.begin(), report.conflictingFaces.end()),
+                                  report.conflictingFaces.end());
+    for (const FaceAdjacency::Single& e : single) {
+        const bool forward = runs(faces[e.face], e.lo, e.hi);
+        report.borderHalfEdges.emplace_back(forward ? e.hi : e.lo, forward ? e.lo : e.hi);
+    }
+    std::sort(report.borderHalfEdges.begin(), report.borderHalfEdges.end());
+    return report;
+}
+
+}  // namespace
+
+OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, const FaceAdjacency& adjacency) {
     const std::size_t nf = faces.size();
     const auto& pairs = adjacency.pairs;
     std::vector<std::uint32_t> start(nf + 1, 0);
@@ -64,55 +126,40 @@ OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, const 
         adj[fill[a]++] = b;
         adj[fill[b]++] = a;
     }
-    auto sharedEdgeAgrees = [&](std::uint32_t f, std::uint32_t g) {
-        // Agreeing faces run their shared edge in opposite directions.
-        const Triangle& a = faces[f];
-        const Triangle& b = faces[g];
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t x = a[k], y = a[(k + 1) % 3];
-            const bool hasX = std::find(b.begin(), b.end(), x) != b.end();
-            const bool hasY = std::find(b.begin(), b.end(), y) != b.end();
-            if (hasX && hasY) return runs(b, y, x);
-        }
-        return true;
-    };
-    std::vector<char> seen(nf, 0);
-    std::queue<std::uint32_t> queue;
-    for (std::uint32_t seed = 0; seed < nf; ++seed) {
-        if (seen[seed]) continue;
-        ++report.components;
-        seen[seed] = 1;
-        queue.push(seed);
-        while (!queue.empty()) {
-            const std::uint32_t f = queue.front();
-            queue.pop();
-            for (std::uint32_t e = start[f]; e < start[f + 1]; ++e) {
-                const std::uint32_t g = adj[e];
-                if (seen[g]) continue;
-                seen[g] = 1;
-                if (!sharedEdgeAgrees(f, g)) {
-                    std::swap(faces[g][1], faces[g][2]);
-                    ++report.flippedFaces;
-                }
-                queue.push(g);
+    return orientByFlooding(
+        faces,
+        [&](std::uint32_t f, auto&& visit) {
+            for (std::uint32_t e = start[f]; e < start[f + 1]; ++e) visit(adj[e]);
+        },
+        [&](auto&& check) {
+            for (const auto& [a, b] : pairs) check(a, b);
+        },
+        adjacency.single);
+}
+
+OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, std::span<const std::uint32_t> across) {
+    if (across.size() != 3 * faces.size())
+        throw InvalidArgument("makeOrientationConsistent: 3 neighbours per face expected");
+    std::vector<FaceAdjacency::Single> single;  // the borders, from the faces as they come
+    for (std::uint32_t f = 0; f < faces.size(); ++f)
+        for (int k = 0; k < 3; ++k)
+            if (across[3 * f + k] == kNoFace) {
+                const std::uint32_t a = faces[f][k], b = faces[f][(k + 1) % 3];
+                single.push_back({f, std::min(a, b), std::max(a, b)});
             }
-        }
-    }
-    for (const auto& [a, b] : pairs)
-        if (!sharedEdgeAgrees(a, b)) {
-            ++report.conflictingEdges;
-            report.conflictingFaces.push_back(a);
-            report.conflictingFaces.push_back(b);
-        }
-    std::sort(report.conflictingFaces.begin(), report.conflictingFaces.end());
-    report.conflictingFaces.erase(std::unique(report.conflictingFaces.begin(), report.conflictingFaces.end()),
-                                  report.conflictingFaces.end());
-    for (const FaceAdjacency::Single& e : adjacency.single) {
-        const bool forward = runs(faces[e.face], e.lo, e.hi);
-        report.borderHalfEdges.emplace_back(forward ? e.hi : e.lo, forward ? e.lo : e.hi);
-    }
-    std::sort(report.borderHalfEdges.begin(), report.borderHalfEdges.end());
-    return report;
+    auto isFace = [](std::uint32_t g) { return g != kNoFace && g != kManyFaces; };
+    return orientByFlooding(
+        faces,
+        [&](std::uint32_t f, auto&& visit) {
+            for (int k = 0; k < 3; ++k)
+                if (isFace(across[3 * f + k])) visit(across[3 * f + k]);
+        },
+        [&](auto&& check) {
+            for (std::uint32_t f = 0; f < faces.size(); ++f)
+                for (int k = 0; k < 3; ++k)
+                    if (isFace(across[3 * f + k]) && f < across[3 * f + k]) check(f, across[3 * f + k]);
+        },
+        single);
 }
 
 namespace {

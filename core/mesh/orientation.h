@@ -44,6 +44,14 @@ FaceAdjacency faceAdjacency(const std::vector<Triangle>& faces);
 OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces);
 OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, const FaceAdjacency& adjacency);
 
+// The same from the faces across each face's edges, as a caller that keeps faces per vertex
+// finds them in parallel: across[3 f + k] is the face on the other side of the edge from
+// corner k to corner k + 1 of faces[f] (as the faces are when called), kNoFace where no other
+// face has that edge (a border), kManyFaces where two or more others have it.
+constexpr std::uint32_t kNoFace = UINT32_MAX;
+constexpr std::uint32_t kManyFaces = UINT32_MAX - 1;
+OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, std::span<const std::uint32_t> across);
+
 // Turns each connected part of an already consistent mesh outward (see orientFaces).
 void orientOutward(IndexedMesh& mesh, std::span<const Eigen::Vector3f> referenceNormals = {});
 void orientOutward(std::span<const Eigen::Vector3f> positions, std::vector<Triangle>& faces,

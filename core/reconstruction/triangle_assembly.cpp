@@ -280,35 +280,23 @@ std::vector<std::uint32_t> TriangleAssembly::tinyComponents() const {
     return out;
 }
 
-FaceAdjacency TriangleAssembly::adjacency() const {
-    // From the faces kept per vertex, in parallel blocks joined in order (deterministic).
-    const std::size_t nf = faces_.size();
-    const std::size_t block = 16384;
-    std::vector<FaceAdjacency> parts((nf + block - 1) / block);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts.size(), 1), [&](const auto& r) {
-        for (std::size_t b = r.begin(); b != r.end(); ++b)
-            for (std::uint32_t f = static_cast<std::uint32_t>(b * block), end = static_cast<std::uint32_t>(std::min(nf, (b + 1) * block)); f < end; ++f)
-                for (int k = 0; k < 3; ++k) {
-                    const std::uint32_t x = faces_[f][k], y = faces_[f][(k + 1) % 3];
-                    std::uint32_t other = UINT32_MAX, count = 0;
-                    for (std::uint32_t g : vertexFaces_[x]) {
-                        if (g == f) continue;
-                        const Triangle& t = faces_[g];
-                        if (t[0] == y || t[1] == y || t[2] == y) {
-                            other = g;
-                            ++count;
-                        }
-                    }
-                    if (count == 0) parts[b].single.push_back({f, std::min(x, y), std::max(x, y)});
-                    else if (count == 1 && f < other) parts[b].pairs.emplace_back(f, other);
+std::vector<std::uint32_t> TriangleAssembly::acrossEdges() const {
+    // From the faces kept per vertex: each face looks along its own edges, in parallel.
+    std::vector<std::uint32_t> across(3 * faces_.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, faces_.size(), 16384), [&](const auto& r) {
+        for (std::size_t f = r.begin(); f != r.end(); ++f)
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t x = faces_[f][k], y = faces_[f][(k + 1) % 3];
+                std::uint32_t other = kNoFace;
+                for (std::uint32_t g : vertexFaces_[x]) {
+                    if (g == f) continue;
+                    const Triangle& t = faces_[g];
+                    if (t[0] == y || t[1] == y || t[2] == y) other = other == kNoFace ? g : kManyFaces;
                 }
+                across[3 * f + static_cast<std::size_t>(k)] = other;
+            }
     });
-    FaceAdjacency out;
-    for (auto& p : parts) {
-        out.pairs.insert(out.pairs.end(), p.pairs.begin(), p.pairs.end());
-        out.single.insert(out.single.end(), p.single.begin(), p.single.end());
-    }
-    return out;
+    return across;
 }
 
 std::vector<std::uint32_t> TriangleAssembly::verticesOf(
@@ -343,21 +331,33 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> TriangleAssembly::borderHal
 
 void TriangleAssembly::removeFaces(const std::vector<std::uint32_t>& ascending) {
     counts_.foldedFacesRemoved += ascending.size();
+    // New ids by compaction; every fan drops the removed faces and renames the others in
+    // place (in parallel: each vertex owns its fan), so no fan is rebuilt.
+    constexpr std::uint32_t kRemoved = UINT32_MAX;
+    std::vector<std::uint32_t> renamed(faces_.size());
     std::size_t out = 0, next = 0;
     for (std::size_t f = 0; f < faces_.size(); ++f) {
         if (next < ascending.size() && ascending[next] == f) {
             ++next;
+            renamed[f] = kRemoved;
             continue;
         }
+        renamed[f] = static_cast<std::uint32_t>(out);
         faces_[out] = faces_[f];
         facePass_[out] = facePass_[f];
         ++out;
     }
     faces_.resize(out);
     facePass_.resize(out);
-    for (auto& list : vertexFaces_) list.clear();
-    for (std::uint32_t f = 0; f < faces_.size(); ++f)
-        for (std::uint32_t v : faces_[f]) vertexFaces_[v].push_back(f);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertexFaces_.size(), 16384), [&](const auto& r) {
+        for (std::size_t v = r.begin(); v != r.end(); ++v) {
+            auto& fan = vertexFaces_[v];
+            std::size_t kept = 0;
+            for (std::uint32_t f : fan)
+                if (renamed[f] != kRemoved) fan[kept++] = renamed[f];
+            fan.resize(kept);
+        }
+    });
 }
 
 std::int64_t TriangleAssembly::faceWith(std::uint32_t a, std::uint32_t b) const {
@@ -377,7 +377,7 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
     // fan tells which half-edge continues which gap. Two faces that run the same half-edge
     // cannot both be right (the surface folds there): both go, and the gap they leave is
     // closed like any other.
-    OrientationReport oriented = makeOrientationConsistent(faces_, adjacency());
+    OrientationReport oriented = makeOrientationConsistent(faces_, acrossEdges());
     std::vector<std::uint32_t> drop = oriented.conflictingFaces;
     const std::vector<std::uint32_t> islands = tinyComponents();
     drop.insert(drop.end(), islands.begin(), islands.end());

@@ -66,7 +66,7 @@ private:
     std::size_t edgeFaces(std::uint32_t a, std::uint32_t b) const;
     void removeFaces(const std::vector<std::uint32_t>& ascending);
     std::vector<std::uint32_t> tinyComponents() const;
-    FaceAdjacency adjacency() const;
+    std::vector<std::uint32_t> acrossEdges() const;  // as makeOrientationConsistent takes them
     std::vector<std::uint32_t> verticesOf(const std::vector<std::uint32_t>& faces,
                                           const std::vector<std::pair<std::uint32_t, std::uint32_t>>& halfEdges) const;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> borderHalfEdgesAround(
