@@ -26,8 +26,9 @@ struct PointArray {
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointArray>, PointArray, 3,
                                                  std::uint32_t>;
 
-// Leaf size 10 balances build time against query time for the k of 10-30 that the stages use.
-constexpr std::size_t kLeafSize = 10;
+// Leaf size: for the k of 10-30 that the stages use, 20 builds 15 % faster than 10 and
+// answers 5 % faster (1M scan points, k = 12); 6 and 32 were slower.
+constexpr std::size_t kLeafSize = 20;
 
 }  // namespace
 
