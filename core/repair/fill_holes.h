@@ -1,0 +1,50 @@
+// Hole filling of a reconstructed artifact: the seed paper's vertex-coupling method (section V,
+// Fig. 6, Table 2) extended to the holes real scans leave (non-convex, long and thin, not
+// planar, next to sharp edges), with optional fairing.
+//
+//   (1) holes from boundary edges (hole_detection.h); a size limit leaves larger openings
+//       (an unscanned underside) alone
+//   (2)-(5) initial point, vertex couples, candidate points, sphere rule (vertex_coupling.h)
+//   (6) triangulation of the new points with the border by the reconstruction's rings and
+//       assembly, repeated until the hole is closed (hole_patch.h)
+//   then Laplacian smoothing of the new points with the border fixed, and optionally fairing
+//   (smoothing.h).
+// Holes are filled in parallel; the result does not depend on the number of threads.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "base/progress.h"
+#include "mesh/indexed_mesh.h"
+#include "repair/hole_patch.h"
+
+namespace lithoscan {
+
+struct HoleFillingOptions {
+    // Holes with more border edges than this are left open (0: no limit). A scan's unscanned
+    // underside is one big hole; a limit keeps it open when the user wants it so.
+    std::size_t maxHoleEdges = 0;
+    double maxHoleDiameter = 0;  // mm; holes wider than this are left open (0: no limit)
+    int smoothingIterations = 3;  // Laplacian steps on the new points, border fixed (the paper)
+    bool fair = false;            // bi-Laplacian fairing: the patch meets its surroundings smoothly
+    HolePatchOptions patch;       // the machinery (its smoothing fields are set from the above)
+};
+
+struct HoleFillingReport {
+    std::size_t holesFound = 0, holesFilled = 0;
+    std::size_t holesTooLarge = 0;  // left open by the size limit
+    std::size_t holesLeftOpen = 0;  // within the limit but not closed completely
+    std::size_t newPoints = 0, newTriangles = 0;
+    double seconds = 0;
+};
+
+// Fills the holes of a mesh whose faces are consistently oriented (as reconstruction makes
+// them). New vertices are appended after the existing ones, new faces after the existing
+// faces; existing vertices, faces and labels are not changed. New faces are labelled
+// kLabelFilled (a mesh without labels gets them, kLabelNone for its own faces). New vertices
+// get normals from their faces when the mesh has a normal channel. Throws Cancelled when the
+// progress' stop token asks for it (the mesh is then unchanged).
+HoleFillingReport fillHoles(IndexedMesh& mesh, const HoleFillingOptions& options = {}, const Progress& progress = {});
+
+}  // namespace lithoscan

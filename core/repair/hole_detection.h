@@ -1,0 +1,51 @@
+// Hole detection, step (1) of the seed paper's hole filling (section V): holes are found from
+// boundary edges. Every boundary loop of a closed artifact's mesh is a hole; each loop carries
+// the figures a size limit asks about (edges, diameter) and the mean border edge length l of
+// the paper's equation (4).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mesh/indexed_mesh.h"
+
+namespace lithoscan {
+
+// Faces around each vertex, in CSR form: faces of vertex v are face[start[v] .. start[v+1]).
+struct VertexFaces {
+    std::vector<std::uint32_t> start, face;
+
+    std::span<const std::uint32_t> of(std::uint32_t v) const noexcept {
+        return {face.data() + start[v], face.data() + start[v + 1]};
+    }
+};
+VertexFaces vertexFaces(const IndexedMesh& mesh);
+
+struct Hole {
+    // The border vertices in order. Every step loop[i] -> loop[i+1] (and back to loop[0]) is a
+    // half-edge that no face runs while one face runs its reverse: a face filling the hole
+    // runs it this way, so the filled surface is oriented like its surroundings.
+    std::vector<std::uint32_t> loop;
+    double perimeter = 0;       // mm
+    double meanEdgeLength = 0;  // mm, the paper's l (equation 4)
+    double diameter = 0;        // mm, the largest distance between two border vertices
+
+    std::size_t edges() const noexcept { return loop.size(); }
+};
+
+// The boundary loops of a mesh whose faces are consistently oriented, in a deterministic order
+// (by their smallest half-edge). Where two loops touch at a vertex, or a loop touches itself,
+// the walk turns about the vertex through its faces, so each loop is one gap's border; a walk
+// that cannot be closed (faces that disagree on their orientation) is left out.
+std::vector<Hole> findHoles(const IndexedMesh& mesh);
+std::vector<Hole> findHoles(const IndexedMesh& mesh, const VertexFaces& around);
+
+// Edge lengths and diameter of a loop of positions (exact diameter up to 4096 vertices, the
+// larger of two farthest-point sweeps above that).
+void measureLoop(std::span<const Eigen::Vector3f> loop, Hole& figures);
+
+}  // namespace lithoscan

@@ -1,0 +1,305 @@
+#include "repair/hole_patch.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+#include "base/error.h"
+#include "geometry/knn_index.h"
+#include "reconstruction/local_delaunay.h"
+#include "reconstruction/triangle_assembly.h"
+#include "repair/smoothing.h"
+
+namespace lithoscan {
+namespace {
+
+constexpr std::uint32_t kNone = UINT32_MAX;
+
+// The hole and its surroundings in their own small index space.
+struct Local {
+    std::vector<Eigen::Vector3f> pts;
+    std::vector<std::uint32_t> global;    // mesh vertex, or kNone for a new point
+    std::vector<std::uint8_t> fillable;   // on the hole's border or new: patch faces may use it
+    std::vector<Triangle> faces;          // oriented; the first `collar` are the mesh's
+    std::size_t collar = 0;
+
+    std::uint32_t add(const Eigen::Vector3f& p, std::uint32_t g, bool canFill) {
+        pts.push_back(p);
+        global.push_back(g);
+        fillable.push_back(canFill ? 1 : 0);
+        return static_cast<std::uint32_t>(pts.size() - 1);
+    }
+};
+
+std::uint64_t tripleKey(Triangle t) {
+    std::sort(t.begin(), t.end());
+    return (static_cast<std::uint64_t>(t[0]) << 42) | (static_cast<std::uint64_t>(t[1]) << 21) | t[2];
+}
+std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) { return (static_cast<std::uint64_t>(a) << 32) | b; }
+
+// Same cyclic order?
+bool sameTurn(const Triangle& a, const Triangle& b) {
+    for (int k = 0; k < 3; ++k)
+        if (a[0] == b[k]) return a[1] == b[(k + 1) % 3];
+    return true;
+}
+
+std::vector<std::vector<std::uint32_t>> innerLoops(const Local& local) {
+    IndexedMesh m;
+    m.vertices = PointCloud(local.pts.size());
+    for (std::size_t i = 0; i < local.pts.size(); ++i) m.vertices.setPosition(i, local.pts[i]);
+    m.triangles = local.faces;
+    std::vector<std::vector<std::uint32_t>> loops;
+    for (Hole& h : findHoles(m)) {
+        if (std::all_of(h.loop.begin(), h.loop.end(), [&](std::uint32_t v) { return local.fillable[v] != 0; }))
+            loops.push_back(std::move(h.loop));
+    }
+    return loops;
+}
+
+// Area-weighted normals from the local faces; zero for a vertex without faces.
+std::vector<Eigen::Vector3f> faceNormals(const Local& local) {
+    std::vector<Eigen::Vector3f> n(local.pts.size(), Eigen::Vector3f::Zero());
+    for (const Triangle& t : local.faces) {
+        const Eigen::Vector3f a = (local.pts[t[1]] - local.pts[t[0]]).cross(local.pts[t[2]] - local.pts[t[0]]);
+        for (std::uint32_t v : t) n[v] += a;
+    }
+    for (auto& x : n)
+        if (x.squaredNorm() > 0) x.normalize();
+    return n;
+}
+
+// Pass 1 of the assembly: the existing faces, each proposed by all three of its vertices.
+void addExistingFaces(TriangleAssembly& assembly, const Local& local, std::span<const float> maxEdge) {
+    std::vector<std::uint32_t> passIndex(local.pts.size(), kNone), toLocal;
+    std::vector<std::vector<std::uint32_t>> fans;
+    for (const Triangle& t : local.faces)
+        for (std::uint32_t v : t)
+            if (passIndex[v] == kNone) {
+                passIndex[v] = static_cast<std::uint32_t>(toLocal.size());
+                toLocal.push_back(v);
+                fans.emplace_back();
+            }
+    for (const Triangle& t : local.faces)
+        for (int k = 0; k < 3; ++k) {
+            auto& fan = fans[passIndex[t[k]]];
+            fan.push_back(passIndex[t[(k + 1) % 3]]);
+            fan.push_back(passIndex[t[(k + 2) % 3]]);
+        }
+    LocalRings rings;
+    rings.offset.push_back(0);
+    for (const auto& fan : fans) {
+        for (std::size_t j = 0; j < fan.size(); ++j) {
+            rings.neighbor.push_back(fan[j]);
+            rings.sectorOpen.push_back(j % 2 == 1 ? 1 : 0);  // (v, x, y) proposed, (v, y, next) not
+        }
+        rings.offset.push_back(static_cast<std::uint32_t>(rings.neighbor.size()));
+    }
+    assembly.addPass(rings, toLocal, maxEdge);
+}
+
+// The faces of the assembly that are new, turned to agree with the existing faces they join,
+// and without any that would give an edge a third face or run a half-edge twice.
+std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
+    std::unordered_map<std::uint64_t, std::uint32_t> existing;
+    existing.reserve(local.faces.size() * 2);
+    for (std::uint32_t f = 0; f < local.faces.size(); ++f) existing.emplace(tripleKey(local.faces[f]), f);
+    // Components of the assembly's faces across edges of two faces.
+    std::vector<std::uint32_t> parent(all.size());
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](std::uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> edges;
+    for (std::uint32_t f = 0; f < all.size(); ++f)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = all[f][k], b = all[f][(k + 1) % 3];
+            edges[edgeKey(std::min(a, b), std::max(a, b))].push_back(f);
+        }
+    for (const auto& [key, fs] : edges)
+        if (fs.size() == 2) parent[find(fs[0])] = find(fs[1]);
+    std::unordered_map<std::uint32_t, long> vote;  // per component: agreeing minus disagreeing old faces
+    for (std::uint32_t f = 0; f < all.size(); ++f) {
+        const auto it = existing.find(tripleKey(all[f]));
+        if (it == existing.end()) continue;
+        vote[find(f)] += sameTurn(all[f], local.faces[it->second]) ? 1 : -1;
+    }
+    std::vector<Triangle> fresh;
+    for (std::uint32_t f = 0; f < all.size(); ++f) {
+        if (existing.count(tripleKey(all[f]))) continue;
+        Triangle t = all[f];
+        if (!local.fillable[t[0]] || !local.fillable[t[1]] || !local.fillable[t[2]]) continue;
+        const auto v = vote.find(find(f));
+        if (v == vote.end() || v->second == 0) continue;  // joins no existing face: an island
+        if (v->second < 0) std::swap(t[1], t[2]);
+        fresh.push_back(t);
+    }
+    // Half-edges and edges over the old faces and the new: drop new faces on a fault.
+    std::unordered_map<std::uint64_t, int> directed, undirected;
+    auto count = [&](const Triangle& t, int d) {
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+            directed[edgeKey(a, b)] += d;
+            undirected[edgeKey(std::min(a, b), std::max(a, b))] += d;
+        }
+    };
+    for (const Triangle& t : local.faces) count(t, 1);
+    for (const Triangle& t : fresh) count(t, 1);
+    auto faulty = [&](const Triangle& t) {
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+            if (a == b || directed[edgeKey(a, b)] > 1 || undirected[edgeKey(std::min(a, b), std::max(a, b))] > 2)
+                return true;
+        }
+        return false;
+    };
+    std::vector<Triangle> kept;
+    for (const Triangle& t : fresh)
+        if (!faulty(t)) kept.push_back(t);
+    return kept;
+}
+
+// One round: couple and triangulate every loop (or, when `closeOnly`, only close them by the
+// assembly's minimum-area closing). Returns the number of faces added.
+std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loops,
+                      const HolePatchOptions& o, bool closeOnly) {
+    const std::vector<Eigen::Vector3f> surfaceNormal = faceNormals(local);
+    std::vector<float> maxEdge(local.pts.size(), 0.f);
+    std::vector<std::uint32_t> patchPoints;
+    std::vector<float> spacing;
+    std::vector<Eigen::Vector3f> frames = surfaceNormal;
+    std::vector<std::uint8_t> inPatch(local.pts.size(), 0);
+    std::size_t longest = 0;
+    for (const auto& loop : loops) {
+        longest = std::max(longest, loop.size());
+        std::vector<Eigen::Vector3f> pos;
+        for (std::uint32_t v : loop) pos.push_back(local.pts[v]);
+        const FittedPlane plane = fitPlane(pos);
+        CouplingResult c;
+        if (!closeOnly) c = couplePoints(pos, o.coupling);
+        else {
+            double per = 0;
+            for (std::size_t i = 0; i < pos.size(); ++i) per += (pos[(i + 1) % pos.size()] - pos[i]).norm();
+            c.meanEdgeLength = static_cast<float>(per / static_cast<double>(pos.size()));
+        }
+        const float l = c.meanEdgeLength;
+        for (std::uint32_t v : loop) {
+            if (frames[v].squaredNorm() == 0) frames[v] = plane.normal;
+            if (inPatch[v]) continue;
+            inPatch[v] = 1;
+            patchPoints.push_back(v);
+            spacing.push_back(l);
+        }
+        if (c.newPoints.empty()) continue;
+        // Frames of the new points: the normals of the nearest border vertices, weighted by
+        // inverse squared distance.
+        const KnnIndex border{std::span<const Eigen::Vector3f>(pos)};
+        std::vector<Neighbor> near;
+        for (const Eigen::Vector3f& p : c.newPoints) {
+            const std::uint32_t id = local.add(p, kNone, true);
+            border.knn(p, std::min<std::size_t>(6, pos.size()), near);
+            Eigen::Vector3f n = Eigen::Vector3f::Zero();
+            for (const Neighbor& nb : near) {
+                Eigen::Vector3f nv = frames[loop[nb.index]];
+                if (nv.dot(plane.normal) < 0) nv = -nv;
+                n += nv / (nb.squaredDistance + 1e-4f * l * l);
+            }
+            frames.push_back(n.squaredNorm() > 0 ? n.normalized() : plane.normal);
+            maxEdge.push_back(0.f);
+            inPatch.push_back(1);
+            patchPoints.push_back(id);
+            spacing.push_back(l);
+        }
+    }
+    for (std::size_t i = 0; i < patchPoints.size(); ++i) maxEdge[patchPoints[i]] = 3.f * spacing[i];
+
+    TriangleAssembly assembly(local.pts, frames);
+    addExistingFaces(assembly, local, maxEdge);
+    if (!closeOnly && patchPoints.size() >= 4) {
+        std::vector<Eigen::Vector3f> pts, normals;
+        for (std::uint32_t v : patchPoints) {
+            pts.push_back(local.pts[v]);
+            normals.push_back(frames[v]);
+        }
+        const KnnIndex index{std::span<const Eigen::Vector3f>(pts)};
+        const NeighborTable knn = index.allNeighbors(std::min(o.k, pts.size() - 1));
+        LocalDelaunayOptions ld;
+        ld.mu = o.mu;
+        ld.maxSectorDegrees = o.maxSectorDegrees;
+        const LocalRings rings = computeLocalRings(pts, normals, knn, spacing, ld);
+        assembly.addPass(rings, patchPoints, maxEdge);
+    }
+    assembly.closeSmallLoops(closeOnly ? std::min(o.finalCloseUpTo, longest) : o.closeGapsUpTo);
+    std::vector<Triangle> added = newFaces(local, assembly.takeTriangles());
+    local.faces.insert(local.faces.end(), added.begin(), added.end());
+    return added.size();
+}
+
+}  // namespace
+
+HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hole& hole, const HolePatchOptions& o) {
+    HolePatch out;
+    if (hole.loop.size() < 3) return out;
+    Local local;
+    std::unordered_map<std::uint32_t, std::uint32_t> toLocal;
+    auto localOf = [&](std::uint32_t g, bool canFill) {
+        const auto [it, fresh] = toLocal.emplace(g, static_cast<std::uint32_t>(local.pts.size()));
+        if (fresh) local.add(mesh.vertices.position(g), g, canFill);
+        return it->second;
+    };
+    for (std::uint32_t v : hole.loop) localOf(v, true);
+    // Two rings of faces around the border: the context the patch must fit against, and the
+    // fixed surroundings of fairing.
+    std::vector<std::uint32_t> ring1, ring2;
+    for (std::uint32_t v : hole.loop)
+        for (std::uint32_t f : around.of(v)) ring1.push_back(f);
+    std::sort(ring1.begin(), ring1.end());
+    ring1.erase(std::unique(ring1.begin(), ring1.end()), ring1.end());
+    for (std::uint32_t f : ring1)
+        for (std::uint32_t v : mesh.triangles[f])
+            for (std::uint32_t g : around.of(v)) ring2.push_back(g);
+    std::sort(ring2.begin(), ring2.end());
+    ring2.erase(std::unique(ring2.begin(), ring2.end()), ring2.end());
+    for (std::uint32_t f : ring2) {
+        const Triangle& t = mesh.triangles[f];
+        local.faces.push_back({localOf(t[0], false), localOf(t[1], false), localOf(t[2], false)});
+    }
+    if (local.pts.size() >= (1u << 21)) throw InvalidArgument("hole filling: a hole with more than two million points");
+    local.collar = local.faces.size();
+
+    bool progressed = true;
+    for (int round = 0; round < o.maxRounds && progressed; ++round) {
+        const auto loops = innerLoops(local);
+        if (loops.empty()) break;
+        ++out.rounds;
+        progressed = fillRound(local, loops, o, false) > 0;
+    }
+    if (auto loops = innerLoops(local); !loops.empty()) fillRound(local, loops, o, true);
+    out.leftOpen = innerLoops(local).size();
+
+    std::vector<std::uint8_t> free(local.pts.size(), 0);
+    for (std::size_t v = 0; v < local.pts.size(); ++v) free[v] = local.global[v] == kNone ? 1 : 0;
+    laplacianSmooth(local.pts, local.faces, free, o.smoothingIterations);
+    if (o.fair) fairBiLaplacian(local.pts, local.faces, free);
+
+    // New points that no face took are dropped (they would be isolated vertices).
+    std::vector<std::uint8_t> used(local.pts.size(), 0);
+    for (std::size_t f = local.collar; f < local.faces.size(); ++f)
+        for (std::uint32_t v : local.faces[f]) used[v] = 1;
+    std::vector<std::uint32_t> newIndex(local.pts.size(), kNone);
+    for (std::size_t v = 0; v < local.pts.size(); ++v)
+        if (local.global[v] == kNone && used[v]) {
+            newIndex[v] = static_cast<std::uint32_t>(out.newPoints.size()) | kNewVertex;
+            out.newPoints.push_back(local.pts[v]);
+        }
+    for (std::size_t f = local.collar; f < local.faces.size(); ++f) {
+        Triangle t = local.faces[f];
+        for (auto& v : t) v = local.global[v] != kNone ? local.global[v] : newIndex[v];
+        out.faces.push_back(t);
+    }
+    return out;
+}
+
+}  // namespace lithoscan

@@ -1,0 +1,60 @@
+// Step (6) of the seed paper's hole filling (section V) and its repetition: the new points of
+// a hole (vertex_coupling.h) and its border are triangulated by the reconstruction's own
+// machinery (Gopi's local Delaunay rings, local_delaunay.h, and the triangle assembly,
+// triangle_assembly.h), "repeatedly until all holes on the surface are filled", and the new
+// points are smoothed with the border fixed (smoothing.h).
+//
+// How the reconstruction is put to work on a hole: the faces around the hole (two rings of
+// them) go into the assembly first, as triangles proposed by all three of their vertices, so
+// the patch's triangles must fit against them exactly as reconstruction's triangles fit
+// against each other (each edge at most two faces, no overlapping sectors about a vertex).
+// Then the rings of the border and new points propose the patch. The frames are the
+// surface's own normals: area-weighted face normals at the border, and for a new point those
+// of the nearest border vertices, so a border that is not planar (a hole over a ridge or next
+// to a sharp margin) is triangulated in the tangent planes of its own parts. What the rings
+// leave open (a gap of a non-convex or long thin hole, where couples cross outside or run
+// along the hole) is a smaller hole of the next round: coupled, triangulated and closed the
+// same way, the smallest by the assembly's minimum-area closing of gaps.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mesh/indexed_mesh.h"
+#include "repair/hole_detection.h"
+#include "repair/vertex_coupling.h"
+
+namespace lithoscan {
+
+struct HolePatchOptions {
+    CouplingOptions coupling;
+    std::size_t k = 12;              // neighbours per point for the rings
+    float mu = 2.8f;                 // sphere of influence, in units of l (reconstruction's mu)
+    float maxSectorDegrees = 150.f;  // as in reconstruction
+    std::size_t closeGapsUpTo = 12;  // gaps of at most this many edges: minimum-area closing
+    int maxRounds = 8;               // rounds of coupling and triangulation of what is left open
+    std::size_t finalCloseUpTo = 400;  // after the rounds: minimum-area closing of gaps up to this
+    int smoothingIterations = 3;     // Laplacian steps on the new points, border fixed (paper)
+    bool fair = false;               // bi-Laplacian fairing against the surroundings (beyond the paper)
+};
+
+// Faces refer to mesh vertices by their index, and to new points as kNewVertex | i.
+inline constexpr std::uint32_t kNewVertex = 0x80000000u;
+
+struct HolePatch {
+    std::vector<Eigen::Vector3f> newPoints;
+    std::vector<Triangle> faces;  // oriented like the surroundings
+    std::size_t rounds = 0;       // rounds of coupling and triangulation
+    std::size_t leftOpen = 0;     // border loops still open inside the patch
+    bool closed() const noexcept { return leftOpen == 0; }
+};
+
+// Fills one hole of `mesh` (consistently oriented; `around` its faces per vertex). Reads the
+// mesh only, so holes can be filled in parallel.
+HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hole& hole,
+                   const HolePatchOptions& options = {});
+
+}  // namespace lithoscan

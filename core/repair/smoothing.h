@@ -1,0 +1,36 @@
+// Smoothing of the points a hole filling added. Laplacian smoothing with the border fixed is
+// the seed paper's last step (section V, its reference [20]): it evens out the new points but
+// leaves the patch as flat as its border (C0). Fairing goes beyond the paper: the new points
+// are placed where the bi-Laplacian (umbrella operator applied twice) vanishes, with the
+// border and the ring of surrounding vertices beyond it fixed, so that the patch meets its
+// surroundings with a continuous tangent plane (Kobbelt, Campagna, Vorsatz and Seidel,
+// "Interactive multi-resolution modeling on arbitrary meshes", SIGGRAPH 1998; Liepa, "Filling
+// holes in meshes", SGP 2003, section 5). Solved directly with Eigen's sparse Cholesky.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mesh/indexed_mesh.h"
+
+namespace lithoscan {
+
+// Vertices joined to each vertex by an edge of `faces`, sorted, no repeats.
+std::vector<std::vector<std::uint32_t>> vertexNeighbours(std::size_t vertexCount, std::span<const Triangle> faces);
+
+// `iterations` Jacobi steps of the uniform Laplacian x <- x + lambda (mean(neighbours) - x) on
+// the vertices with free[v] set; the others stay where they are.
+void laplacianSmooth(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces,
+                     std::span<const std::uint8_t> free, int iterations, float lambda = 0.5f);
+
+// Places the free vertices where the graph bi-Laplacian (L = D - A, applied twice) vanishes,
+// the other vertices fixed. Every free vertex needs its neighbours' neighbourhoods complete
+// in `faces` (the surroundings two rings deep). Returns false and changes nothing when the
+// system cannot be solved (a free part that touches no fixed vertex).
+bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces,
+                     std::span<const std::uint8_t> free);
+
+}  // namespace lithoscan
