@@ -6,6 +6,36 @@
 #include <Eigen/SparseCore>
 
 namespace lithoscan {
+namespace {
+
+Eigen::Vector3f normalOf(const std::vector<Eigen::Vector3f>& p, const Triangle& t) {
+    return (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
+}
+
+// Moves the free vertices from `before` towards `after` only as far as no face with a free
+// vertex turns more than 90 degrees away from its normal in `before` (a step that would fold
+// the patch, as the uniform Laplacian can near a concave corner of the border). Vertices of a
+// folding face go back, and the check is repeated until nothing folds.
+void keepUnfolded(const std::vector<Eigen::Vector3f>& before, std::vector<Eigen::Vector3f>& after,
+                  std::span<const Triangle> faces, std::span<const std::uint8_t> free) {
+    std::vector<std::uint32_t> moving;
+    for (std::uint32_t f = 0; f < faces.size(); ++f) {
+        const Triangle& t = faces[f];
+        if (free[t[0]] || free[t[1]] || free[t[2]]) moving.push_back(f);
+    }
+    for (int pass = 0; pass < 16; ++pass) {
+        bool folded = false;
+        for (std::uint32_t f : moving) {
+            const Triangle& t = faces[f];
+            if (normalOf(before, t).dot(normalOf(after, t)) > 0.f) continue;
+            for (std::uint32_t v : t)
+                if (free[v] && after[v] != before[v]) after[v] = before[v], folded = true;
+        }
+        if (!folded) return;
+    }
+}
+
+}  // namespace
 
 std::vector<std::vector<std::uint32_t>> vertexNeighbours(std::size_t n, std::span<const Triangle> faces) {
     std::vector<std::vector<std::uint32_t>> nb(n);
@@ -34,6 +64,7 @@ void laplacianSmooth(std::vector<Eigen::Vector3f>& points, std::span<const Trian
             mean /= static_cast<float>(nb[v].size());
             next[v] = points[v] + lambda * (mean - points[v]);
         }
+        keepUnfolded(points, next, faces, free);
         points.swap(next);
         for (std::size_t v = 0; v < points.size(); ++v) next[v] = points[v];
     }
@@ -76,8 +107,11 @@ bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Trian
     if (solver.info() != Eigen::Success) return false;
     const Eigen::MatrixXd x = solver.solve(rhs);
     if (solver.info() != Eigen::Success || !x.allFinite()) return false;
+    std::vector<Eigen::Vector3f> faired = points;
     for (std::size_t v = 0; v < n; ++v)
-        if (unknown[v] >= 0) points[v] = x.row(unknown[v]).transpose().cast<float>();
+        if (unknown[v] >= 0) faired[v] = x.row(unknown[v]).transpose().cast<float>();
+    keepUnfolded(points, faired, faces, free);
+    points.swap(faired);
     return true;
 }
 

@@ -1,0 +1,269 @@
+// Hole filling on synthetic tools with holes cut where a scan leaves them (issue 4's quality
+// targets): every hole within the limit is closed; the patch stays within two scan spacings of
+// the ground truth (one with fairing), is oriented like its surroundings, adds no non-manifold
+// or inconsistent edge and no self-intersection; existing faces keep their labels.
+#include "repair/fill_holes.h"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <ostream>
+#include <random>
+
+#include <tbb/global_control.h>
+
+#include "mesh/mesh_stats.h"
+#include "mesh/surface_distance.h"
+#include "repair/hole_detection.h"
+#include "repair/self_intersection.h"
+#include "unit/repair/hole_cases.h"
+#include "unit/synthetic/mesh_checks.h"
+
+using namespace lithoscan;
+using namespace lithoscan::test;
+
+namespace {
+
+struct Outcome {
+    HoleFillingReport report;
+    IndexedMesh mesh;
+    SurfaceComparison patch;
+};
+
+// Fills `mesh` and checks what every filling must give; returns the figures for the case's own
+// bounds.
+Outcome fillAndCheck(const ScannedTool& tool, IndexedMesh mesh, std::size_t expectHoles, HoleFillingOptions o = {}) {
+    Outcome out;
+    EXPECT_EQ(findHoles(mesh).size(), expectHoles);
+    const IndexedMesh before = mesh.clone();
+    const Topology t0 = checkTopology(before);
+    out.report = fillHoles(mesh, o);
+    EXPECT_EQ(out.report.holesFound, expectHoles);
+    EXPECT_EQ(out.report.holesFilled, expectHoles);
+    EXPECT_EQ(out.report.holesLeftOpen, 0u);
+    // Existing vertices, faces and labels untouched; new faces labelled as filled.
+    EXPECT_EQ(mesh.triangles.size(), before.triangles.size() + out.report.newTriangles);
+    EXPECT_EQ(mesh.vertices.size(), before.vertices.size() + out.report.newPoints);
+    for (std::size_t f = 0; f < before.triangles.size(); ++f) {
+        EXPECT_EQ(mesh.triangles[f], before.triangles[f]);
+        EXPECT_EQ(mesh.faceLabels[f], before.hasFaceLabels() ? before.faceLabels[f] : kLabelNone);
+    }
+    for (std::size_t f = before.triangles.size(); f < mesh.triangles.size(); ++f) EXPECT_EQ(mesh.faceLabels[f], kLabelFilled);
+    // Closed, manifold (edges and vertex fans), consistent, no isolated new vertex.
+    const Topology t = checkTopology(mesh);
+    EXPECT_EQ(t.boundaryEdges, 0u);
+    EXPECT_EQ(t.nonManifoldEdges, 0u);
+    EXPECT_EQ(t.misorientedEdges, 0u);
+    // Vertex fans: the border vertices' fans closed, no new fault (reconstruction leaves a few
+    // vertices whose fans touch at the vertex, away from the holes).
+    EXPECT_LE(t.badVertexLinks, checkTopology(tool.mesh).badVertexLinks);
+    EXPECT_EQ(t.isolatedVertices, 0u);
+    EXPECT_EQ(t.degenerateFaces, 0u);
+    const SelfIntersections si = findSelfIntersections(mesh, filledFaces(mesh));
+    EXPECT_EQ(si.pairs, 0u) << "first pair " << (si.examples.empty() ? 0 : si.examples[0].first) << " "
+                            << (si.examples.empty() ? 0 : si.examples[0].second);
+    out.patch = compareWithReference(filledPart(mesh), SurfaceDistance(tool.truth.mesh));
+    EXPECT_EQ(out.patch.wrongTriangles, 0u) << "patch faces facing inward";
+    std::cout << "holes " << out.report.holesFound << " new points " << out.report.newPoints << " triangles "
+              << out.report.newTriangles << " bad links " << t0.badVertexLinks << " -> " << t.badVertexLinks
+              << " patch median/p95/max " << out.patch.medianDistance << " " << out.patch.p95Distance << " "
+              << out.patch.maxDistance << " fair " << o.fair << " s " << out.report.seconds << "\n";
+    out.mesh = std::move(mesh);
+    return out;
+}
+
+const ScannedTool& arrowhead() {
+    static const ScannedTool t = scannedTool(synth::ToolType::Arrowhead, 45);
+    return t;
+}
+const ScannedTool& handaxe() {
+    static const ScannedTool t = scannedTool(synth::ToolType::Handaxe, 60);
+    return t;
+}
+
+Eigen::Vector3f lowestPoint(const IndexedMesh& m) {
+    Eigen::Vector3f best = m.vertices.position(0);
+    for (std::size_t i = 0; i < m.vertices.size(); ++i)
+        if (m.vertices.position(i).z() < best.z()) best = m.vertices.position(i);
+    return best;
+}
+
+}  // namespace
+
+TEST(FillHoles, UnderTheTool) {
+    // What the heads below the glass did not see: a patch of the ventral face, 10 mm across.
+    const ScannedTool& tool = arrowhead();
+    IndexedMesh mesh = tool.mesh.clone();
+    const Eigen::Vector3f c = nearestVertex(mesh, lowestPoint(mesh));
+    ASSERT_GT(cutFaces(mesh, ball(c, 4.f)), 500u);
+    for (bool fair : {false, true}) {
+        HoleFillingOptions o;
+        o.fair = fair;
+        const Outcome r = fillAndCheck(tool, mesh.clone(), 1, o);
+        EXPECT_GT(r.report.newPoints, 300u);
+        EXPECT_LE(r.patch.maxDistance, (fair ? 1 : 2) * kScanSpacing) << (fair ? "faired" : "smoothed");
+    }
+}
+
+TEST(FillHoles, InAConcavity) {
+    // The deepest part of a flake scar (concave): the hole's border is not planar.
+    const ScannedTool& tool = handaxe();
+    IndexedMesh mesh = tool.mesh.clone();
+    // The centre of the largest scar: the mean of its faces in the ground truth.
+    std::vector<std::size_t> count(tool.truth.scars.size() + 1, 0);
+    for (auto l : tool.truth.mesh.faceLabels)
+        if (l > 0) ++count[static_cast<std::size_t>(l)];
+    const auto label = static_cast<std::int32_t>(std::max_element(count.begin(), count.end()) - count.begin());
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (std::size_t f = 0; f < tool.truth.mesh.triangles.size(); ++f)
+        if (tool.truth.mesh.faceLabels[f] == label) sum += centroid(tool.truth.mesh, f);
+    const Eigen::Vector3f c = nearestVertex(mesh, sum / static_cast<float>(count[label]));
+    const bool top = tool.truth.scars[label - 1].side == synth::FaceSide::Top;
+    ASSERT_GT(cutFaces(mesh, ball(c, 3.f, Eigen::Vector3f(0, 0, top ? 1.f : -1.f), 80.f)), 200u);
+    for (bool fair : {false, true}) {
+        HoleFillingOptions o;
+        o.fair = fair;
+        const Outcome r = fillAndCheck(tool, mesh.clone(), 1, o);
+        EXPECT_LE(r.patch.maxDistance, (fair ? 1 : 2) * kScanSpacing) << (fair ? "faired" : "smoothed");
+    }
+}
+
+TEST(FillHoles, NextToTheSharpMargin) {
+    // The top face beside the blade's edge, the margin itself kept: the border runs along the
+    // crease on one side.
+    const ScannedTool& tool = arrowhead();
+    IndexedMesh mesh = tool.mesh.clone();
+    const synth::EdgeAngleSample* edge = nullptr;
+    for (const auto& s : tool.truth.margin)
+        if (s.sharp && s.workingEdge && (!edge || s.angleDeg < edge->angleDeg)) edge = &s;
+    ASSERT_NE(edge, nullptr);
+    const Eigen::Vector3f c = edge->position;
+    // Top faces within 2.5 mm, but not the ones on the crease (within 0.3 mm of the margin height).
+    ASSERT_GT(cutFaces(mesh,
+                       [&](const IndexedMesh& m, std::size_t f) {
+                           const Eigen::Vector3f p = centroid(m, f);
+                           return (p - c).norm() < 2.5f && normalOf(m, f).z() > 0.2f && p.z() > c.z() + 0.15f;
+                       }),
+              50u);
+    for (bool fair : {false, true}) {
+        HoleFillingOptions o;
+        o.fair = fair;
+        const Outcome r = fillAndCheck(tool, mesh.clone(), 1, o);
+        EXPECT_LE(r.patch.maxDistance, (fair ? 1 : 2) * kScanSpacing) << (fair ? "faired" : "smoothed");
+    }
+}
+
+TEST(FillHoles, LongThinHole) {
+    // A scratch-like strip 16 mm long and 1.2 mm wide across the top face.
+    const ScannedTool& tool = handaxe();
+    IndexedMesh mesh = tool.mesh.clone();
+    ASSERT_GT(cutFaces(mesh,
+                       [](const IndexedMesh& m, std::size_t f) {
+                           const Eigen::Vector3f p = centroid(m, f);
+                           return std::abs(p.y() - 1.f) < 0.6f && std::abs(p.x()) < 8.f && normalOf(m, f).z() > 0.3f;
+                       }),
+              100u);
+    const Outcome r = fillAndCheck(tool, mesh.clone(), 1);
+    EXPECT_LE(r.patch.maxDistance, 2 * kScanSpacing);
+}
+
+TEST(FillHoles, NonConvexHole) {
+    // A C-shaped region of the top face: couples across its mouth run outside the hole.
+    const ScannedTool& tool = handaxe();
+    IndexedMesh mesh = tool.mesh.clone();
+    ASSERT_GT(cutFaces(mesh,
+                       [](const IndexedMesh& m, std::size_t f) {
+                           const Eigen::Vector3f p = centroid(m, f);
+                           if (normalOf(m, f).z() < 0.3f) return false;
+                           const float x = p.x() + 5.f, y = p.y();
+                           const float rr = std::sqrt(x * x + y * y);
+                           // A ring 2.5 mm wide whose mouth opens towards -x: a C round a tongue.
+                           return rr > 2.f && rr < 4.5f && !(x < 0.f && std::abs(y) < 1.5f);
+                       }),
+              200u);
+    const Outcome r = fillAndCheck(tool, mesh.clone(), 1);
+    EXPECT_LE(r.patch.maxDistance, 2 * kScanSpacing);
+    const Outcome f = fillAndCheck(tool, mesh.clone(), 1, [] { HoleFillingOptions o; o.fair = true; return o; }());
+    EXPECT_LE(f.patch.maxDistance, kScanSpacing);
+}
+
+TEST(FillHoles, ManyHolesOfDifferentSizesAndShapes) {
+    const ScannedTool& tool = handaxe();
+    IndexedMesh mesh = tool.mesh.clone();
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<std::size_t> pick(0, mesh.vertices.size() - 1);
+    std::uniform_real_distribution<float> radius(0.4f, 2.5f);
+    std::vector<std::pair<Eigen::Vector3f, float>> balls;
+    while (balls.size() < 25) {
+        const Eigen::Vector3f c = mesh.vertices.position(pick(rng));
+        if (std::abs(c.z()) < 2.f) continue;  // away from the margin: each cut is one hole
+        const float r = radius(rng);
+        bool apart = true;
+        for (const auto& [d, s] : balls) apart = apart && (d - c).norm() > r + s + 1.5f;
+        if (apart) balls.emplace_back(c, r);
+    }
+    cutFaces(mesh, [&](const IndexedMesh& m, std::size_t f) {
+        const Eigen::Vector3f p = centroid(m, f);
+        for (std::size_t i = 0; i < balls.size(); ++i) {
+            const auto& [c, r] = balls[i];
+            // Every third hole is an ellipse three times as long as wide.
+            const Eigen::Vector3f d = p - c;
+            const float e = i % 3 == 0 ? std::sqrt(d.x() * d.x() / 9.f + d.y() * d.y() + d.z() * d.z()) * 1.7f : d.norm();
+            if (e < r) return true;
+        }
+        return false;
+    });
+    const std::size_t holes = findHoles(mesh).size();
+    EXPECT_GE(holes, 20u);
+    const Outcome r = fillAndCheck(tool, mesh.clone(), holes);
+    EXPECT_LE(r.patch.maxDistance, 2 * kScanSpacing);
+}
+
+TEST(FillHoles, LimitLeavesTheUnscannedUndersideOpen) {
+    const ScannedTool& tool = arrowhead();
+    IndexedMesh mesh = tool.mesh.clone();
+    const Eigen::Vector3f low = lowestPoint(mesh);
+    cutFaces(mesh, ball(nearestVertex(mesh, low), 9.f, Eigen::Vector3f(0, 0, -1)));  // the underside
+    cutFaces(mesh, ball(nearestVertex(mesh, low + Eigen::Vector3f(0, 0, 30)), 1.f));    // a small one on top
+    const auto holes = findHoles(mesh);
+    ASSERT_EQ(holes.size(), 2u);
+    HoleFillingOptions o;
+    o.maxHoleEdges = 100;
+    const HoleFillingReport r = fillHoles(mesh, o);
+    std::cout << holes[0].edges() << " " << holes[1].edges() << " left open " << r.holesLeftOpen << "\n";
+    EXPECT_EQ(r.holesFound, 2u);
+    EXPECT_EQ(r.holesTooLarge, 1u);
+    EXPECT_EQ(r.holesFilled, 1u);
+    const auto left = findHoles(mesh);
+    ASSERT_EQ(left.size(), 1u);
+    EXPECT_GT(left[0].edges(), 100u);
+}
+
+TEST(FillHoles, SameResultWhateverTheThreads) {
+    const ScannedTool& tool = handaxe();
+    IndexedMesh mesh = tool.mesh.clone();
+    for (float x : {-15.f, -5.f, 5.f, 15.f}) {
+        const Eigen::Vector3f c = nearestVertex(mesh, Eigen::Vector3f(x, 0, 20));
+        cutFaces(mesh, ball(c, 2.f));
+    }
+    IndexedMesh a = mesh.clone(), b = mesh.clone();
+    fillHoles(a);
+    {
+        tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+        fillHoles(b);
+    }
+    EXPECT_EQ(a.triangles, b.triangles);
+    ASSERT_EQ(a.vertices.size(), b.vertices.size());
+    for (std::size_t i = 0; i < a.vertices.size(); ++i) EXPECT_EQ(a.vertices.position(i), b.vertices.position(i));
+}
+
+TEST(FillHoles, CancelLeavesTheMeshAlone) {
+    IndexedMesh mesh = arrowhead().mesh.clone();
+    cutFaces(mesh, ball(nearestVertex(mesh, lowestPoint(mesh)), 3.f));
+    const IndexedMesh before = mesh.clone();
+    std::stop_source stop;
+    stop.request_stop();
+    EXPECT_THROW(fillHoles(mesh, {}, Progress({}, stop.get_token())), Cancelled);
+    EXPECT_EQ(mesh.triangles, before.triangles);
+    EXPECT_EQ(mesh.vertices.size(), before.vertices.size());
+}
