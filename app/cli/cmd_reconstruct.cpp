@@ -10,6 +10,7 @@
 #include <tbb/global_control.h>
 
 #include "cli/command.h"
+#include "cli/fill_holes_options.h"
 #include "cli/json_stats.h"
 #include "io/mesh_io.h"
 #include "mesh/mesh_stats.h"
@@ -24,6 +25,8 @@ void addReconstructCommand(CLI::App& root) {
         float mu = ReconstructionOptions{}.mu;
         int threads = 0;
         bool json = false;
+        bool fillHoles = false;
+        FillHolesFlags fill;
     };
     auto opt = std::make_shared<Options>();
     CLI::App* cmd = root.add_subcommand("reconstruct", "Triangulate a point cloud (Gopi's method with layers for sharp edges)");
@@ -37,6 +40,8 @@ void addReconstructCommand(CLI::App& root) {
         ->check(CLI::Range(1.1, 10.0))
         ->capture_default_str();
     cmd->add_option("--threads", opt->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 256));
+    cmd->add_flag("--fill-holes", opt->fillHoles, "Fill the holes of the mesh afterwards (see fill-holes)");
+    addFillHolesFlags(*cmd, opt->fill, true);
     cmd->add_flag("--json", opt->json, "Print points, triangles, seconds per stage and topology as JSON");
     cmd->callback([opt] {
         std::unique_ptr<tbb::global_control> limit;
@@ -49,7 +54,9 @@ void addReconstructCommand(CLI::App& root) {
         o.layers = opt->layers == "on" ? LayerMode::On : opt->layers == "off" ? LayerMode::Off : LayerMode::Automatic;
         const PointCloud cloud = readPointCloud(opt->in);
         ReconstructionReport r;
-        const IndexedMesh mesh = reconstruct(cloud, o, {}, &r);
+        IndexedMesh mesh = reconstruct(cloud, o, {}, &r);
+        HoleFillingReport filled;
+        if (opt->fillHoles) filled = fillHoles(mesh, opt->fill.options());
         writeMesh(opt->out, mesh);
         const MeshStats s = computeMeshStats(mesh);
         if (opt->json) {
@@ -81,13 +88,18 @@ void addReconstructCommand(CLI::App& root) {
                              {"total", r.secondsTotal}}},
                 {"topology", statsToJson(s)},
             };
+            if (opt->fillHoles) j["hole_filling"] = fillReportToJson(filled);
             std::cout << j.dump(2) << "\n";
             return;
         }
         std::cout << "wrote " << opt->out << ": " << r.triangles << " triangles from " << r.usedPoints << " points"
                   << (r.layersUsed ? " (two layers)" : "") << " in " << std::fixed << std::setprecision(2)
                   << r.secondsTotal << " s; " << s.boundaryLoops << " open boundary loop"
-                  << (s.boundaryLoops == 1 ? "" : "s") << ", " << s.nonManifoldEdges << " non-manifold edges\n";
+                  << (s.boundaryLoops == 1 ? "" : "s") << ", " << s.nonManifoldEdges << " non-manifold edges";
+        if (opt->fillHoles)
+            std::cout << "; " << filled.holesFilled << " of " << filled.holesFound << " holes filled with "
+                      << filled.newPoints << " new points";
+        std::cout << "\n";
     });
 }
 

@@ -17,5 +17,6 @@ void addSynthCommand(CLI::App& root);
 void addSynthBoardCommand(CLI::App& root);
 void addDemoCommand(CLI::App& root);
 void addReconstructCommand(CLI::App& root);
+void addFillHolesCommand(CLI::App& root);
 
 }  // namespace lithoscan::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
     cli::addSynthCommand(app);
     cli::addSynthBoardCommand(app);
     cli::addReconstructCommand(app);
+    cli::addFillHolesCommand(app);
     cli::addDemoCommand(app);
 
     // `help` and `help COMMAND` print the same text as --help.

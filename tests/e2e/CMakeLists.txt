@@ -1,6 +1,6 @@
 # End-to-end tests: whole lithoscan-cli commands run as a user runs them.
-add_executable(test_e2e_cli test_cli.cpp)
-target_link_libraries(test_e2e_cli PRIVATE lithoscan_io nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+add_executable(test_e2e_cli test_cli.cpp test_cli_fill_holes.cpp)
+target_link_libraries(test_e2e_cli PRIVATE lithoscan_io lithoscan_mesh nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_include_directories(test_e2e_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(test_e2e_cli PRIVATE LITHOSCAN_CLI="$<TARGET_FILE:lithoscan-cli>")
 add_dependencies(test_e2e_cli lithoscan-cli)

@@ -52,13 +52,13 @@ TEST(Cli, VersionAndHelp) {
     EXPECT_NE(r.out.find("lithoscan-cli 0."), std::string::npos);
     r = cli("--help", dir);
     EXPECT_EQ(r.exitCode, 0);
-    for (const char* name : {"convert", "stats", "synth", "synth-board", "reconstruct", "demo"})
+    for (const char* name : {"convert", "stats", "synth", "synth-board", "reconstruct", "fill-holes", "demo"})
         EXPECT_NE(r.out.find(name), std::string::npos) << name;
 }
 
 TEST(Cli, HelpForEveryCommand) {
     test::ScratchDir dir;
-    for (const std::string name : {"convert", "stats", "synth", "synth-board", "reconstruct", "demo"}) {
+    for (const std::string name : {"convert", "stats", "synth", "synth-board", "reconstruct", "fill-holes", "demo"}) {
         auto r = cli("help " + name, dir);
         EXPECT_EQ(r.exitCode, 0) << name;
         EXPECT_NE(r.out.find(name), std::string::npos) << name;

@@ -1,0 +1,93 @@
+// lithoscan-cli fill-holes and reconstruct --fill-holes as a user runs them: the JSON of the
+// seed paper's Table 2 and the mesh written.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "e2e/run_command.h"
+#include "io/mesh_io.h"
+#include "mesh/mesh_stats.h"
+#include "test_support.h"
+
+using namespace lithoscan;
+using lithoscan::test::runCommand;
+
+namespace {
+
+test::CommandResult cli(const std::string& args, const test::ScratchDir& dir) {
+    return runCommand(LITHOSCAN_CLI, args, dir.path());
+}
+
+// A unit cube with its +x face (two triangles) missing: one hole of four edges.
+IndexedMesh openCube() {
+    IndexedMesh m;
+    for (int i = 0; i < 8; ++i) m.vertices.addPoint({float(i & 1), float((i >> 1) & 1), float((i >> 2) & 1)});
+    m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                   {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}};
+    m.faceLabels = {1, 1, 2, 2, 3, 3, 4, 4, 5, 5};
+    return m;
+}
+
+}  // namespace
+
+TEST(CliFillHoles, ClosesACubeAndKeepsTheLabels) {
+    test::ScratchDir dir;
+    const std::string in = (dir / "open.ply").string(), out = (dir / "closed.ply").string();
+    writeMesh(in, openCube());
+    auto r = cli("fill-holes '" + in + "' -o '" + out + "' --json", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["holes_found"], 1);
+    EXPECT_EQ(j["holes_filled"], 1);
+    EXPECT_EQ(j["new_points"], 0);  // four edges: no candidate point survives the sphere rule
+    EXPECT_EQ(j["new_triangles"], 2);
+    EXPECT_GE(j["seconds"].get<double>(), 0.0);
+    EXPECT_EQ(j["topology"]["boundary_loops"], 0);
+    EXPECT_EQ(j["topology"]["inconsistent_edges"], 0);
+    const IndexedMesh m = readMesh(out);
+    ASSERT_EQ(m.triangles.size(), 12u);
+    ASSERT_TRUE(m.hasFaceLabels());
+    for (std::size_t f = 0; f < 10; ++f) EXPECT_EQ(m.faceLabels[f], openCube().faceLabels[f]);
+    EXPECT_EQ(m.faceLabels[10], kLabelFilled);
+    EXPECT_EQ(m.faceLabels[11], kLabelFilled);
+    const MeshStats s = computeMeshStats(m);
+    ASSERT_TRUE(s.volume.has_value());
+    EXPECT_NEAR(*s.volume, 1.0, 1e-5);
+    // The limit leaves it open; plain output names the counts.
+    r = cli("fill-holes '" + in + "' -o '" + out + "' --max-hole-edges 3", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("0 of 1 holes filled (1 over the limit)"), std::string::npos) << r.out;
+    EXPECT_EQ(readMesh(out).triangles.size(), 10u);
+    // Usage faults.
+    EXPECT_EQ(cli("fill-holes '" + in + "' -o '" + out + "' --smooth -1", dir).exitCode, 2);
+    EXPECT_EQ(cli("fill-holes '" + in + "'", dir).exitCode, 2);
+}
+
+TEST(CliFillHoles, ReconstructFillsTheHolesOfAScanWithDropouts) {
+    test::ScratchDir dir;
+    const std::string pts = (dir / "pts.ply").string(), mesh = (dir / "mesh.ply").string(),
+                      open = (dir / "open.ply").string(), filled = (dir / "filled.ply").string();
+    auto r = cli("synth --type pot-fragment --seed 3 --length 30 --mesh '" + (dir / "truth.ply").string() +
+                     "' --points '" + pts + "' --spacing 0.3 --noise 0.01 --dropout 0.02 --dropout-radius 1.0",
+                 dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = cli("reconstruct '" + pts + "' -o '" + open + "' --json", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const int openLoops = nlohmann::json::parse(r.out)["topology"]["boundary_loops"].get<int>();
+    ASSERT_GT(openLoops, 0) << "the dropouts should leave holes";
+    r = cli("reconstruct '" + pts + "' -o '" + mesh + "' --fill-holes --fair --json", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["hole_filling"]["holes_found"].get<int>(), openLoops);
+    EXPECT_EQ(j["hole_filling"]["holes_filled"].get<int>(), openLoops);
+    EXPECT_GT(j["hole_filling"]["new_triangles"].get<int>(), 0);
+    EXPECT_EQ(j["topology"]["boundary_loops"], 0);
+    EXPECT_EQ(j["topology"]["non_manifold_edges"], 0);
+    EXPECT_EQ(j["topology"]["inconsistent_edges"], 0);
+    // fill-holes on the open mesh gives the same counts.
+    r = cli("fill-holes '" + open + "' -o '" + filled + "' --fair --smooth 5 --json", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["holes_filled"].get<int>(), openLoops);
+    EXPECT_EQ(computeMeshStats(readMesh(filled)).boundaryLoops, 0u);
+}
