@@ -28,3 +28,16 @@ if(LITHOSCAN_BENCH_PCL)
     ${PCL_COMMON_LIBRARY} ${PCL_SEARCH_LIBRARY} ${PCL_KDTREE_LIBRARY} ${PCL_FEATURES_LIBRARY}
     ${PCL_SURFACE_LIBRARY})
 endif()
+
+# Hole filling (issue 4): Lithoscan against CGAL's triangulate_refine_and_fair_hole and the seed
+# paper's Table 2; forked child per measurement like bench_reconstruction.
+add_executable(bench_hole_filling bench_hole_filling.cpp bench_support_child.cpp bench_support_table.cpp)
+target_link_libraries(bench_hole_filling PRIVATE lithoscan_repair lithoscan_synthetic lithoscan_mesh TBB::tbb)
+lithoscan_warnings(bench_hole_filling)
+if(LITHOSCAN_BENCH_CGAL)
+  find_package(CGAL REQUIRED)
+  include(CGAL_Eigen3_support)
+  target_sources(bench_hole_filling PRIVATE bench_hole_filling_cgal_support.cpp)
+  target_compile_definitions(bench_hole_filling PRIVATE LITHOSCAN_WITH_CGAL)
+  target_link_libraries(bench_hole_filling PRIVATE CGAL::CGAL CGAL::Eigen3_support)
+endif()

@@ -1,0 +1,271 @@
+// Hole filling benchmark of issue 4 ("Speed"): Lithoscan's fillHoles (the seed paper's vertex
+// coupling, section V, with the reconstruction's triangulation) against CGAL's
+// triangulate_refine_and_fair_hole on the same meshes and holes, and against the seed paper's
+// Table 2 at its sizes. One run prints times, ratios, topology and distance figures side by
+// side; nothing here passes or fails (DESIGN.md section 3).
+//
+// Meshes: synthetic tools' ground-truth meshes (makeStoneTool) at the resolution that gives
+// the paper's point counts, with round holes cut on the faces (away from the margin, so each
+// cut is one hole), sized so that the new points add up to the paper's. Distances are those of
+// the patches (faces labelled as filled) to the uncut ground truth. Each measurement runs in a
+// forked child (bench_support_child.h).
+//
+//   bench_hole_filling [--quick] [--markdown] [--no-cgal] [--timeout S]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "bench_support_child.h"
+#include "bench_support_table.h"
+#include "mesh/mesh_stats.h"
+#include "mesh/surface_distance.h"
+#include "repair/fill_holes.h"
+#include "repair/hole_detection.h"
+#include "repair/self_intersection.h"
+#include "synthetic/stone_tool.h"
+#ifdef LITHOSCAN_WITH_CGAL
+#include "bench_hole_filling_cgal_support.h"
+#endif
+
+using namespace lithoscan;
+using namespace lithoscan::bench;
+
+namespace {
+
+struct Case {
+    std::string label;
+    synth::ToolType type;
+    double length;
+    std::size_t points;     // vertices of the mesh (the paper's point count for Table 2 rows)
+    std::size_t holes;
+    std::size_t newPoints;  // aimed at (the paper's for Table 2 rows)
+    double paperSeconds;    // 0: not a Table 2 row
+};
+
+struct Prepared {
+    const Case* c = nullptr;
+    IndexedMesh truth, cut;
+    std::size_t holes = 0, faces = 0;
+};
+
+Eigen::Vector3f faceCentre(const IndexedMesh& m, std::size_t f) {
+    const Triangle& t = m.triangles[f];
+    return (m.vertices.position(t[0]) + m.vertices.position(t[1]) + m.vertices.position(t[2])) / 3.f;
+}
+Eigen::Vector3f faceNormal(const IndexedMesh& m, std::size_t f) {
+    const Triangle& t = m.triangles[f];
+    const Eigen::Vector3f a = m.vertices.position(t[0]);
+    return (m.vertices.position(t[1]) - a).cross(m.vertices.position(t[2]) - a).normalized();
+}
+
+Prepared prepare(const Case& c) {
+    Prepared p;
+    p.c = &c;
+    synth::ToolOptions o;
+    o.type = c.type;
+    o.length = c.length;
+    o.seed = 1;
+    o.targetEdge = 0.5;
+    const IndexedMesh coarse = synth::makeStoneTool(o).mesh;
+    const double area = computeMeshStats(coarse).area;
+    // A triangle mesh has about twice as many faces as vertices: area = V * 2 * (sqrt 3 / 4) e^2.
+    o.targetEdge = std::sqrt(area / (0.866 * static_cast<double>(c.points)));
+    o.maxFaces = 100000000;
+    p.truth = synth::makeStoneTool(o).mesh;
+    const double e = o.targetEdge;
+    // Hole radius for newPoints / holes points each, area per point 0.866 e^2.
+    const double r = std::sqrt(0.866 * e * e * static_cast<double>(c.newPoints) / static_cast<double>(c.holes) / M_PI);
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<std::size_t> pick(0, p.truth.triangles.size() - 1);
+    std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>> centres;
+    for (int tries = 0; centres.size() < c.holes && tries < 200000; ++tries) {
+        const std::size_t f = pick(rng);
+        const Eigen::Vector3f x = faceCentre(p.truth, f), n = faceNormal(p.truth, f);
+        if (std::abs(n.z()) < 0.8f) continue;  // on a face, not at the margin
+        bool apart = true;
+        for (const auto& [y, m] : centres) apart = apart && (x - y).norm() > 2 * r + 4 * e;
+        if (apart) centres.emplace_back(x, n);
+    }
+    std::vector<Triangle> kept;
+    for (std::size_t f = 0; f < p.truth.triangles.size(); ++f) {
+        const Eigen::Vector3f x = faceCentre(p.truth, f), n = faceNormal(p.truth, f);
+        bool cut = false;
+        for (const auto& [y, m] : centres) cut = cut || ((x - y).norm() < r && n.dot(m) > 0.3f);
+        if (!cut) kept.push_back(p.truth.triangles[f]);
+    }
+    p.cut.vertices = p.truth.vertices.clone();
+    p.cut.triangles = std::move(kept);
+    p.holes = findHoles(p.cut).size();
+    p.faces = p.cut.triangles.size();
+    return p;
+}
+
+struct Figures {
+    double seconds = 0;
+    std::size_t filled = 0, newPoints = 0, newTriangles = 0;
+    std::size_t boundaryLoops = 0, nonManifold = 0, inconsistent = 0, selfIntersections = 0, wrong = 0;
+    double p95 = 0, max = 0;
+};
+
+void measureResult(const IndexedMesh& truth, const IndexedMesh& result, Figures& f) {
+    const MeshStats s = computeMeshStats(result);
+    f.boundaryLoops = s.boundaryLoops;
+    f.nonManifold = s.nonManifoldEdges;
+    f.inconsistent = s.inconsistentEdges;
+    std::vector<std::uint32_t> added;
+    IndexedMesh patch;
+    patch.vertices = result.vertices.clone();
+    for (std::uint32_t i = 0; i < result.triangles.size(); ++i)
+        if (result.faceLabels[i] == kLabelFilled) {
+            added.push_back(i);
+            patch.triangles.push_back(result.triangles[i]);
+        }
+    f.selfIntersections = findSelfIntersections(result, added).pairs;
+    // Only the patch's own vertices: the others lie on the ground truth.
+    std::vector<std::uint8_t> used(patch.vertices.size(), 0);
+    for (const Triangle& t : patch.triangles)
+        for (auto v : t) used[v] = 1;
+    std::vector<std::uint32_t> order, remap(patch.vertices.size(), 0);
+    for (std::uint32_t v = 0; v < used.size(); ++v)
+        if (used[v]) remap[v] = static_cast<std::uint32_t>(order.size()), order.push_back(v);
+    for (auto& t : patch.triangles)
+        for (auto& v : t) v = remap[v];
+    patch.vertices = patch.vertices.select(order);
+    const SurfaceComparison cmp = compareWithReference(patch, SurfaceDistance(truth));
+    f.p95 = cmp.p95Distance;
+    f.max = cmp.maxDistance;
+    f.wrong = cmp.wrongTriangles;
+}
+
+ChildResult<Figures> runOurs(const Prepared& p, bool fair, std::chrono::seconds timeout) {
+    return runFiguresInChild<Figures>(
+        [&](StepMeter& meter) {
+            IndexedMesh m = p.cut.clone();
+            HoleFillingOptions o;
+            o.fair = fair;
+            meter.start();
+            const HoleFillingReport r = fillHoles(m, o);
+            meter.stop();
+            Figures f;
+            f.seconds = r.seconds;
+            f.filled = r.holesFilled;
+            f.newPoints = r.newPoints;
+            f.newTriangles = r.newTriangles;
+            measureResult(p.truth, m, f);
+            return f;
+        },
+        timeout);
+}
+
+#ifdef LITHOSCAN_WITH_CGAL
+ChildResult<Figures> runCgal(const Prepared& p, std::chrono::seconds timeout) {
+    return runFiguresInChild<Figures>(
+        [&](StepMeter& meter) {
+            CgalFillFigures c;
+            meter.start();
+            const IndexedMesh m = cgalFillHoles(p.cut, 0, c);
+            meter.stop();
+            Figures f;
+            f.seconds = c.seconds;
+            f.filled = c.filled;
+            f.newPoints = c.newPoints;
+            f.newTriangles = c.newTriangles;
+            measureResult(p.truth, m, f);
+            return f;
+        },
+        timeout);
+}
+#endif
+
+std::string topo(const Figures& f) {
+    return format("%zu/%zu/%zu/%zu", f.boundaryLoops, f.nonManifold, f.inconsistent, f.selfIntersections);
+}
+std::string dist(const Figures& f) { return format("%.3f / %.3f", f.p95, f.max); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    bool quick = false, markdown = false, cgal = true;
+    long timeout = 600;
+    for (int i = 1; i < argc; ++i) {
+        if (!std::strcmp(argv[i], "--quick")) quick = true;
+        else if (!std::strcmp(argv[i], "--markdown")) markdown = true;
+        else if (!std::strcmp(argv[i], "--no-cgal")) cgal = false;
+        else if (!std::strcmp(argv[i], "--timeout") && i + 1 < argc) timeout = std::strtol(argv[++i], nullptr, 10);
+        else {
+            std::fprintf(stderr, "usage: bench_hole_filling [--quick] [--markdown] [--no-cgal] [--timeout S]\n");
+            return 2;
+        }
+    }
+#ifndef LITHOSCAN_WITH_CGAL
+    cgal = false;
+#endif
+    const std::vector<Case> cases = {
+        {"hand axe, 25 holes", synth::ToolType::Handaxe, 60, 60000, 25, 2500, 0},
+        {"arrowhead, 3 holes", synth::ToolType::Arrowhead, 45, 40000, 3, 1500, 0},
+        {"Fig. 7 arrowhead", synth::ToolType::Arrowhead, 47, 126046, 5, 1408, 1.5},
+        {"Fig. 8 chopper", synth::ToolType::Chopper, 121, 160801, 6, 2032, 8.64},
+        {"Fig. 9 pot fragment", synth::ToolType::PotFragment, 91, 642576, 30, 42190, 83.4},
+        {"Fig. 10 knife", synth::ToolType::Knife, 118, 100197, 4, 932, 2.0},
+        {"Fig. 12 scraper", synth::ToolType::Scraper, 63, 235991, 5, 1546, 9.66},
+    };
+    Table t("Hole filling: Lithoscan (vertex coupling) against CGAL triangulate_refine_and_fair_hole",
+            {{"mesh", true}, {"vertices"}, {"holes"}, {"new pts (ours)"}, {"new tris (ours)"}, {"ours s"},
+             {"ours+fair s"}, {"CGAL s"}, {"ratio fair/CGAL"}, {"new pts (CGAL)"}, {"open/nm/inc/si ours+fair"},
+             {"open/nm/inc/si CGAL"}, {"p95/max mm ours"}, {"p95/max mm ours+fair"}, {"p95/max mm CGAL"},
+             {"paper s"}, {"ratio ours/paper"}});
+    const auto to = std::chrono::seconds(timeout);
+    for (const Case& c : cases) {
+        if (quick && c.points > 200000) continue;
+        const Prepared p = prepare(c);
+        const auto ours = runOurs(p, false, to);
+        const auto fair = runOurs(p, true, to);
+        std::vector<std::string> row{c.label, withThousands(p.cut.vertices.size()), withThousands(p.holes)};
+        if (!ours.ok() || !fair.ok()) {
+            row.push_back("failed: " + (ours.ok() ? fair.message : ours.message));
+            t.addRow(row);
+            continue;
+        }
+        row.insert(row.end(), {withThousands(ours.figures.newPoints), withThousands(ours.figures.newTriangles),
+                               seconds(ours.figures.seconds), seconds(fair.figures.seconds)});
+        std::string cgalS = "-", ratio = "-", cgalPts = "-", cgalTopo = "-", cgalDist = "-";
+#ifdef LITHOSCAN_WITH_CGAL
+        if (cgal) {
+            const auto r = runCgal(p, to);
+            if (r.ok()) {
+                cgalS = seconds(r.figures.seconds);
+                ratio = format("%.3f", fair.figures.seconds / r.figures.seconds);
+                cgalPts = withThousands(r.figures.newPoints);
+                cgalTopo = topo(r.figures);
+                cgalDist = dist(r.figures);
+            } else {
+                cgalS = r.outcome == ChildOutcome::TimedOut ? "> " + std::to_string(timeout) : "failed";
+            }
+        }
+#endif
+        row.insert(row.end(), {cgalS, ratio, cgalPts, topo(fair.figures), cgalTopo, dist(ours.figures),
+                               dist(fair.figures), cgalDist});
+        if (c.paperSeconds > 0) {
+            row.push_back(format("%.2f", c.paperSeconds));
+            row.push_back(format("%.4f", ours.figures.seconds / c.paperSeconds));
+        }
+        t.addRow(row);
+        std::fprintf(stderr, "done: %s\n", c.label.c_str());
+    }
+    t.addNote("Times: wall seconds of the filling alone (ours: fillHoles; CGAL: its calls, one per border cycle), one run, "
+              "on a shared 2-core machine. Ratio fair/CGAL: ours with fairing over CGAL's refine-and-fair, the like-for-like pair.");
+    t.addNote("open/nm/inc/si: open boundary loops, non-manifold edges, inconsistent edges, self-intersecting face pairs "
+              "involving new faces, after filling. p95/max: distance of the patch (new faces' vertices and centres) to the "
+              "uncut ground truth, mm.");
+    t.addNote("Paper: Table 2 of the seed paper (Core i5-650, 3.2 GHz); rows 'Fig. N' have the paper's point counts and "
+              "aim at its new point counts.");
+    t.print(stdout, markdown);
+    return 0;
+}
