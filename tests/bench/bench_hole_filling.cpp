@@ -218,7 +218,7 @@ int main(int argc, char** argv) {
     };
     Table t("Hole filling: Lithoscan (vertex coupling) against CGAL triangulate_refine_and_fair_hole",
             {{"mesh", true}, {"vertices"}, {"holes"}, {"new pts (ours)"}, {"new tris (ours)"}, {"ours s"},
-             {"ours+fair s"}, {"CGAL s"}, {"ratio fair/CGAL"}, {"new pts (CGAL)"}, {"open/nm/inc/si ours+fair"},
+             {"ours+fair s"}, {"CGAL s"}, {"ratio fair/CGAL"}, {"new pts (CGAL)"}, {"open/nm/inc/si ours"}, {"open/nm/inc/si ours+fair"},
              {"open/nm/inc/si CGAL"}, {"p95/max mm ours"}, {"p95/max mm ours+fair"}, {"p95/max mm CGAL"},
              {"paper s"}, {"ratio ours/paper"}});
     const auto to = std::chrono::seconds(timeout);
@@ -250,7 +250,7 @@ int main(int argc, char** argv) {
             }
         }
 #endif
-        row.insert(row.end(), {cgalS, ratio, cgalPts, topo(fair.figures), cgalTopo, dist(ours.figures),
+        row.insert(row.end(), {cgalS, ratio, cgalPts, topo(ours.figures), topo(fair.figures), cgalTopo, dist(ours.figures),
                                dist(fair.figures), cgalDist});
         if (c.paperSeconds > 0) {
             row.push_back(format("%.2f", c.paperSeconds));

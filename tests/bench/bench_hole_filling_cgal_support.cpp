@@ -25,10 +25,11 @@ IndexedMesh cgalFillHoles(const IndexedMesh& mesh, std::size_t maxEdges, CgalFil
     for (const Triangle& t : mesh.triangles) sm.add_face(v[t[0]], v[t[1]], v[t[2]]);
     const std::size_t oldFaces = sm.number_of_faces();
     const std::size_t oldVertices = sm.number_of_vertices();
+    // Timed from the detection of the holes on, as fillHoles is.
+    const auto start = std::chrono::steady_clock::now();
     std::vector<Mesh::Halfedge_index> cycles;
     PMP::extract_boundary_cycles(sm, std::back_inserter(cycles));
     fig.holes = cycles.size();
-    const auto start = std::chrono::steady_clock::now();
     for (const auto h : cycles) {
         std::size_t edges = 0;
         for (auto e : CGAL::halfedges_around_face(h, sm)) {
