@@ -130,10 +130,10 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
         const auto ring = rings.ring(q);
         const auto open = rings.open(q);
         const std::size_t m = ring.size();
-        for (std::size_t j = 0; j < m; ++j) {
+        for (std::size_t j = 0; j < m; ++j) {  // x may stand twice in a ring that is made by hand
             if (ring[j] != x) continue;
             const std::size_t next = (j + 1) % m, prev = (j + m - 1) % m;
-            return (ring[next] == y && !open[j]) || (ring[prev] == y && !open[prev]);
+            if ((ring[next] == y && !open[j]) || (ring[prev] == y && !open[prev])) return true;
         }
         return false;
     };
@@ -158,7 +158,8 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
                 const auto open = rings.open(i);
                 const std::size_t m = ring.size();
                 for (std::size_t j = 0; j < m; ++j) {
-                    if (open[j] || (m == 2 && j == 1)) continue;  // a ring of two proposes once
+                    // A ring of two has both sectors on the same pair: it proposes that triangle once.
+                    if (open[j] || (m == 2 && j == 1 && !open[0])) continue;
                     ++out.proposed;
                     const std::uint32_t a = ring[j], b = ring[(j + 1) % m];
                     const bool byA = joins(a, i, b), byB = joins(b, i, a);
