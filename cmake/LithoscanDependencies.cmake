@@ -29,3 +29,10 @@ endif()
 if(LITHOSCAN_BUILD_BENCH)
   lithoscan_require(benchmark libbenchmark-dev)
 endif()
+
+# libserialport (real serial ports; ptys go through POSIX termios, DESIGN.md section 4).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSERIALPORT IMPORTED_TARGET libserialport)
+if(NOT LIBSERIALPORT_FOUND)
+  message(FATAL_ERROR "Lithoscan needs libserialport: run scripts/install-deps.sh (Debian package libserialport-dev)")
+endif()

@@ -28,3 +28,10 @@ if(LITHOSCAN_BENCH_PCL)
     ${PCL_COMMON_LIBRARY} ${PCL_SEARCH_LIBRARY} ${PCL_KDTREE_LIBRARY} ${PCL_FEATURES_LIBRARY}
     ${PCL_SURFACE_LIBRARY})
 endif()
+
+# Sensor-hub frame decoder (issue 5): MB/s and the ratio to 50 MB/s.
+if(TARGET benchmark::benchmark)
+  add_executable(bench_hub_decoder bench_hub_decoder.cpp)
+  target_link_libraries(bench_hub_decoder PRIVATE lithoscan_acquisition benchmark::benchmark)
+  lithoscan_warnings(bench_hub_decoder)
+endif()

@@ -1,0 +1,12 @@
+# The gantry (DESIGN.md section 5): transports, the GRBL 1.1 motion client, the sensor-hub
+# protocol (docs/protocol.md) and its client, and the scan session with its journal.
+add_library(lithoscan_acquisition
+  cobs.cpp
+  crc32.cpp
+  hub_protocol.cpp
+)
+target_include_directories(lithoscan_acquisition PUBLIC ${CMAKE_SOURCE_DIR}/core)
+target_link_libraries(lithoscan_acquisition
+  PUBLIC lithoscan_synthetic Threads::Threads
+  PRIVATE PkgConfig::LIBSERIALPORT)
+lithoscan_warnings(lithoscan_acquisition)
