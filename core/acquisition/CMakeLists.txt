@@ -4,6 +4,9 @@ add_library(lithoscan_acquisition
   cobs.cpp
   crc32.cpp
   hub_protocol.cpp
+  posix_transport.cpp
+  serialport_transport.cpp
+  pty.cpp
 )
 target_include_directories(lithoscan_acquisition PUBLIC ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(lithoscan_acquisition
