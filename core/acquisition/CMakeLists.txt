@@ -7,6 +7,8 @@ add_library(lithoscan_acquisition
   posix_transport.cpp
   serialport_transport.cpp
   pty.cpp
+  grbl_codes.cpp
+  grbl_client.cpp
 )
 target_include_directories(lithoscan_acquisition PUBLIC ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(lithoscan_acquisition

@@ -1,0 +1,141 @@
+// A motion client for any GRBL 1.1 controller (DESIGN.md section 5; GRBL 1.1 interface
+// documentation, github.com/gnea/grbl/wiki/Grbl-v1.1-Interface): banner and reset handling,
+// `ok`/`error:N` per line, `ALARM:N`, `[MSG:...]` and other pushed lines, `?` status reports,
+// homing, unlock, moves, jogging with cancel, feed hold and resume, soft reset, and
+// character-counting streaming against the controller's 128-byte receive buffer.
+//
+// Single-threaded and pumped: pump() reads what arrived, answers the oldest line in flight per
+// `ok`/`error`, and sends queued lines while they fit the receive buffer. Every wait has a
+// deadline; failures are values (GrblReply, GrblFailure), never an endless block.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "acquisition/transport.h"
+
+namespace lithoscan::acq {
+
+// A curator-readable explanation of GRBL's error:N and ALARM:N codes (GRBL 1.1 tables).
+std::string grblErrorText(int code);
+std::string grblAlarmText(int code);
+
+enum class GrblState : std::uint8_t { Unknown, Idle, Run, Hold, Jog, Alarm, Door, Check, Home, Sleep };
+const char* grblStateName(GrblState s) noexcept;
+
+struct GrblStatus {
+    GrblState state = GrblState::Unknown;
+    int subState = -1;           // Hold:0/1, Door:0..3
+    double mpos[3] = {0, 0, 0};  // machine position, mm (from WPos + WCO when only WPos is sent)
+    double wco[3] = {0, 0, 0};   // last work coordinate offset seen
+    double feed = 0;             // mm/min
+    int plannerFree = -1, rxFree = -1;  // Bf: fields when the controller reports them
+    std::string pins;            // Pn: limit/probe/door pins
+    std::string raw;             // the whole report
+};
+// Parses "<Idle|MPos:1.000,2.000,0.000|FS:0,0|...>"; nullopt when it is not a status report.
+// `lastWco` supplies the offset for reports that carry WPos only.
+std::optional<GrblStatus> parseGrblStatus(std::string_view line, const double* lastWco = nullptr);
+
+// The answer to one streamed line.
+struct GrblReply {
+    bool ok = false;
+    int error = 0;           // error:N, or 0
+    std::string message;     // grblErrorText(error), or why the line got no answer
+};
+
+// Why a high-level operation did not complete.
+struct GrblFailure {
+    enum class Kind : std::uint8_t { None, Timeout, Disconnected, Error, Alarm, NotGrbl, Reset } kind = Kind::None;
+    std::string message;
+    explicit operator bool() const noexcept { return kind != Kind::None; }
+};
+
+struct GrblOptions {
+    std::size_t rxBufferSize = 128;       // GRBL's serial receive buffer (RX_BUFFER_SIZE)
+    std::chrono::milliseconds bannerTimeout{3000};
+    std::chrono::milliseconds statusTimeout{1000};
+    std::chrono::milliseconds writeTimeout{1000};
+};
+
+class GrblClient {
+public:
+    using LineHandler = std::function<void(std::string_view line)>;
+
+    GrblClient(Transport& transport, GrblOptions options = {});
+
+    // Soft reset (0x18) and wait for the "Grbl 1.1x ['$' for help]" banner. NotGrbl if the
+    // device answers with something else or nothing; the version is kept (version()).
+    GrblFailure connect();
+    const std::string& version() const noexcept { return version_; }
+
+    // Queues a line (without newline) for character-counted streaming; returns its id.
+    // Throws InvalidArgument for lines longer than the receive buffer or with a newline.
+    std::uint64_t send(std::string line);
+    // Reads and dispatches for up to `timeout` (returns earlier when something was handled).
+    // False when the link is down (see failure()).
+    bool pump(std::chrono::milliseconds timeout);
+    // The reply to line `id` once it has come; waits (pumping) up to `timeout`.
+    std::optional<GrblReply> waitReply(std::uint64_t id, std::chrono::milliseconds timeout);
+    // Sends one line and waits for its reply.
+    GrblReply command(const std::string& line, std::chrono::milliseconds timeout);
+
+    // Real-time commands: not queued, not counted, answered by no `ok`.
+    bool requestStatus();          // '?'
+    bool feedHold();               // '!'
+    bool cycleStart();             // '~'
+    bool jogCancel();              // 0x85
+    bool softReset();              // 0x18: drops every line in flight and queued
+
+    std::optional<GrblStatus> queryStatus(std::chrono::milliseconds timeout);
+    GrblFailure home(std::chrono::milliseconds timeout);     // $H, then waits for Idle
+    GrblFailure unlock();                                    // $X
+    // G90 G1 to (x, y) at `feed` mm/min, streamed; does not wait.
+    std::uint64_t moveTo(double x, double y, double feed);
+    std::uint64_t jog(double dx, double dy, double feed);   // $J=G91 ...
+    // Waits until every line was answered and the machine reports Idle.
+    GrblFailure waitIdle(std::chrono::milliseconds timeout);
+
+    std::size_t bytesInFlight() const noexcept { return inFlightBytes_; }
+    std::size_t linesQueued() const noexcept { return queue_.size(); }
+    const std::optional<GrblStatus>& lastStatus() const noexcept { return status_; }
+    std::optional<int> alarm() const noexcept { return alarm_; }  // set by ALARM:N until unlock/reset
+    const GrblFailure& failure() const noexcept { return failure_; }
+    void clearAlarm() { alarm_.reset(); }
+
+    // Every line the controller pushes on its own ([MSG:...], [GC:...], ALARM:N, banners, ...).
+    void onPushedLine(LineHandler h) { pushed_ = std::move(h); }
+
+private:
+    struct Line {
+        std::uint64_t id;
+        std::string text;  // with '\n'
+    };
+    bool writeRaw(std::string_view bytes);
+    void flushQueue();
+    void handleLine(std::string_view line);
+    void failAllInFlight(const std::string& why);
+    void recordReply(std::uint64_t id, GrblReply reply);
+
+    Transport& t_;
+    GrblOptions opt_;
+    std::string version_;
+    std::string partial_;
+    std::deque<Line> queue_, inFlight_;
+    std::size_t inFlightBytes_ = 0;
+    std::uint64_t nextId_ = 1;
+    std::deque<std::pair<std::uint64_t, GrblReply>> replies_;  // recent answers, bounded
+    std::optional<GrblStatus> status_;
+    std::uint64_t statusCount_ = 0;
+    std::optional<int> alarm_;
+    bool sawBanner_ = false;
+    GrblFailure failure_;
+    LineHandler pushed_;
+};
+
+}  // namespace lithoscan::acq
