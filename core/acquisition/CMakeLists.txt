@@ -9,6 +9,7 @@ add_library(lithoscan_acquisition
   pty.cpp
   grbl_codes.cpp
   grbl_client.cpp
+  head_model.cpp
 )
 target_include_directories(lithoscan_acquisition PUBLIC ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(lithoscan_acquisition

@@ -1,0 +1,348 @@
+#include "gantry-sim/sim_motion.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+namespace lithoscan::sim {
+namespace {
+
+std::string num(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3f", std::abs(v) < 5e-4 ? 0.0 : v);
+    return b;
+}
+
+// Parses "G90 G1 X10 Y20 F3000" style words; false on a malformed word.
+struct Words {
+    std::vector<std::pair<char, double>> w;
+    bool parse(const std::string& line) {
+        std::size_t i = 0;
+        while (i < line.size()) {
+            const char c = static_cast<char>(std::toupper(static_cast<unsigned char>(line[i])));
+            if (c == ' ') { ++i; continue; }
+            if (c < 'A' || c > 'Z') return false;
+            ++i;
+            std::size_t j = i;
+            while (j < line.size() && (std::isdigit(static_cast<unsigned char>(line[j])) || line[j] == '.' || line[j] == '-' || line[j] == '+')) ++j;
+            if (j == i) return false;
+            double v = 0;
+            const char* b = line.data() + i;
+            if (*b == '+') ++b;
+            if (std::from_chars(b, line.data() + j, v).ec != std::errc()) return false;
+            w.emplace_back(c, v);
+            i = j;
+        }
+        return true;
+    }
+};
+
+}  // namespace
+
+GrblSim::GrblSim(MotionOptions options, Output out) : o_(options), out_(std::move(out)), x_(options.homeX), y_(options.homeY) {
+    state_ = o_.homingRequired ? State::Alarm : State::Idle;
+}
+
+void GrblSim::reset() {
+    const bool moving = !planner_.empty() && state_ != State::Hold;
+    planner_.clear();
+    rx_.clear();
+    pendingHomeOk_ = false;
+    critical_ = false;
+    if (moving) homed_ = false;  // position lost (GRBL's ALARM:3)
+    out_("\r\nGrbl 1.1h ['$' for help]\r\n");
+    if (moving) {
+        state_ = State::Alarm;
+        reply("ALARM:3");
+    }
+    if (state_ == State::Alarm || (o_.homingRequired && !homed_)) {
+        state_ = State::Alarm;
+        reply("[MSG:'$H'|'$X' to unlock]");
+    } else {
+        state_ = State::Idle;
+    }
+}
+
+void GrblSim::powerGlitch() {
+    planner_.clear();
+    rx_.clear();
+    pendingHomeOk_ = false;
+    homed_ = false;
+    state_ = o_.homingRequired ? State::Alarm : State::Idle;
+}
+
+void GrblSim::alarm(int code, bool critical) {
+    planner_.clear();
+    pendingHomeOk_ = false;
+    state_ = State::Alarm;
+    critical_ = critical;
+    if (critical) homed_ = false;
+    reply("ALARM:" + std::to_string(code));
+    if (critical) reply("[MSG:Reset to continue]");
+}
+
+void GrblSim::statusReport() {
+    const char* s = "Idle";
+    switch (state_) {
+        case State::Idle: s = "Idle"; break;
+        case State::Run: s = "Run"; break;
+        case State::Hold: s = "Hold:0"; break;  // stops at once: never Hold:1
+        case State::Jog: s = "Jog"; break;
+        case State::Alarm: s = "Alarm"; break;
+        case State::Home: s = "Home"; break;
+    }
+    const double feed = planner_.empty() || state_ == State::Hold ? 0.0 : planner_.front().feed * 60.0;
+    const std::size_t rxFree = o_.rxBuffer > rx_.size() ? o_.rxBuffer - rx_.size() : 0;
+    out_(std::string("<") + s + "|MPos:" + num(x_) + "," + num(y_) + ",0.000|Bf:" +
+         std::to_string(o_.plannerBlocks - std::min(planner_.size(), o_.plannerBlocks)) + "," + std::to_string(rxFree) +
+         "|FS:" + std::to_string(static_cast<int>(std::lround(feed))) + ",0>\r\n");
+}
+
+void GrblSim::realtime(std::uint8_t c) {
+    switch (c) {
+        case '?': statusReport(); break;
+        case '!':
+            if (state_ == State::Run || state_ == State::Jog) state_ = State::Hold;
+            break;
+        case '~':
+            if (state_ == State::Hold) state_ = planner_.empty() ? State::Idle : (planner_.front().jog ? State::Jog : State::Run);
+            break;
+        case 0x18: reset(); break;
+        case 0x85:
+            if (state_ == State::Jog || (state_ == State::Hold && !planner_.empty() && planner_.front().jog)) {
+                while (!planner_.empty() && planner_.front().jog) planner_.pop_front();
+                state_ = planner_.empty() ? State::Idle : State::Run;
+            }
+            break;
+        default: break;
+    }
+}
+
+void GrblSim::receive(const std::uint8_t* data, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint8_t c = data[i];
+        if (c == '?' || c == '!' || c == '~' || c == 0x18 || c >= 0x80) {
+            realtime(c);
+            continue;
+        }
+        if (rx_.size() >= o_.rxBuffer) {
+            ++rxOverflows_;  // a real GRBL would lose this byte: the host broke character counting
+            std::fprintf(stderr, "lithoscan-gantry-sim: motion receive buffer overflow (the host sent more than %zu bytes ahead)\n", o_.rxBuffer);
+            continue;
+        }
+        rx_ += static_cast<char>(c);
+    }
+    processLines();
+}
+
+void GrblSim::processLines() {
+    for (;;) {
+        if (pendingHomeOk_) return;  // GRBL reads nothing more while homing
+        const auto nl = rx_.find('\n');
+        if (nl == std::string::npos) return;
+        std::string line = rx_.substr(0, nl);
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (!processLine(line)) return;  // planner full: the line stays in the buffer
+        rx_.erase(0, nl + 1);
+    }
+}
+
+bool GrblSim::processLine(const std::string& raw) {
+    std::string line;
+    for (char c : raw)
+        if (c != ' ' && c != '\r') line += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    if (critical_) return true;  // after a hard limit only a reset helps; lines are dropped
+    if (line.empty()) {
+        reply("ok");
+        return true;
+    }
+    if (line[0] == '$') {
+        if (line == "$H") {
+            if (state_ != State::Idle && state_ != State::Alarm) { reply("error:8"); return true; }
+            Block b{x_, y_, o_.homeX, o_.homeY, o_.seekFeed / 60.0};
+            b.homing = true;
+            state_ = State::Home;
+            plan(b);
+            pendingHomeOk_ = true;
+            return true;
+        }
+        if (line == "$X") {
+            if (state_ == State::Alarm) {
+                state_ = State::Idle;
+                reply("[MSG:Caution: Unlocked]");
+            }
+            reply("ok");
+            return true;
+        }
+        if (line == "$I") {
+            reply("[VER:1.1h.20190825:LITHOSCAN-SIM]");
+            reply("[OPT:V,15,128]");
+            reply("ok");
+            return true;
+        }
+        if (line == "$$") {
+            reply("$20=1");
+            reply("$21=1");
+            reply("$22=" + std::string(o_.homingRequired ? "1" : "0"));
+            reply("$110=" + num(o_.maxFeed));
+            reply("$111=" + num(o_.maxFeed));
+            reply("$120=" + num(o_.accel / 3600.0));
+            reply("$121=" + num(o_.accel / 3600.0));
+            reply("$130=" + num(o_.xMax - o_.xMin));
+            reply("$131=" + num(o_.yMax - o_.yMin));
+            reply("ok");
+            return true;
+        }
+        if (line == "$G") {
+            reply(std::string("[GC:G1 G54 G17 G21 ") + (absolute_ ? "G90" : "G91") + " G94 M5 M9 T0 F" + num(feed_) + " S0]");
+            reply("ok");
+            return true;
+        }
+        if (line.rfind("$J=", 0) == 0) {
+            if (state_ != State::Idle && state_ != State::Jog) { reply("error:8"); return true; }
+            Words w;
+            if (!w.parse(line.substr(3))) { reply("error:16"); return true; }
+            bool rel = false;
+            double tx = x_, ty = y_, f = -1;
+            for (const auto& [c, v] : w.w) {
+                if (c == 'G' && v == 91) rel = true;
+                else if (c == 'G' && (v == 90 || v == 21)) {}
+                else if (c == 'X') tx = v;
+                else if (c == 'Y') ty = v;
+                else if (c == 'F') f = v;
+                else { reply("error:16"); return true; }
+            }
+            if (f <= 0) { reply("error:22"); return true; }
+            if (planner_.size() >= o_.plannerBlocks) return false;
+            const double sx = planner_.empty() ? x_ : planner_.back().x1, sy = planner_.empty() ? y_ : planner_.back().y1;
+            if (rel) { tx += sx; ty += sy; }
+            if (tx < o_.xMin || tx > o_.xMax || ty < o_.yMin || ty > o_.yMax) { reply("error:15"); return true; }
+            Block b{sx, sy, tx, ty, std::min(f, o_.maxFeed) / 60.0};
+            b.jog = true;
+            plan(b);
+            if (state_ == State::Idle) state_ = State::Jog;
+            reply("ok");
+            return true;
+        }
+        reply("error:3");
+        return true;
+    }
+    if (state_ == State::Alarm) {
+        reply("error:9");
+        return true;
+    }
+    Words w;
+    if (!w.parse(line)) { reply("error:1"); return true; }
+    int motion = -1;
+    bool hasX = false, hasY = false;
+    double vx = 0, vy = 0;
+    for (const auto& [c, v] : w.w) {
+        if (c == 'G') {
+            if (v == 0 || v == 1) motion = static_cast<int>(v);
+            else if (v == 90) absolute_ = true;
+            else if (v == 91) absolute_ = false;
+            else if (v == 21 || v == 94 || v == 17 || v == 54) {}
+            else { reply("error:20"); return true; }
+        } else if (c == 'X') { hasX = true; vx = v; }
+        else if (c == 'Y') { hasY = true; vy = v; }
+        else if (c == 'Z') {}
+        else if (c == 'F') { if (v <= 0) { reply("error:4"); return true; } feed_ = v; }
+        else if (c == 'M' || c == 'S' || c == 'N') {}
+        else { reply("error:20"); return true; }
+    }
+    if (!hasX && !hasY) {
+        reply("ok");
+        return true;
+    }
+    if (motion == -1) motion = 1;
+    if (motion == 1 && feed_ <= 0) { reply("error:22"); return true; }
+    if (planner_.size() >= o_.plannerBlocks) return false;
+    const double sx = planner_.empty() ? x_ : planner_.back().x1, sy = planner_.empty() ? y_ : planner_.back().y1;
+    const double tx = hasX ? (absolute_ ? vx : sx + vx) : sx;
+    const double ty = hasY ? (absolute_ ? vy : sy + vy) : sy;
+    if (tx < o_.xMin || tx > o_.xMax || ty < o_.yMin || ty > o_.yMax) {
+        alarm(2, false);  // soft limit: nothing moves, position kept; $X unlocks
+        return true;
+    }
+    plan(Block{sx, sy, tx, ty, std::min(motion == 0 ? o_.seekFeed : feed_, o_.maxFeed) / 60.0});
+    if (state_ == State::Idle) state_ = State::Run;
+    reply("ok");
+    return true;
+}
+
+void GrblSim::plan(Block b) {
+    b.length = std::hypot(b.x1 - b.x0, b.y1 - b.y0);
+    const double v = b.feed, a = o_.accel;
+    if (b.length < 1e-9) {
+        b.duration = 0;
+    } else if (v * v / a >= b.length) {  // triangle: never reaches the feed
+        b.vPeak = std::sqrt(a * b.length);
+        b.tAcc = b.vPeak / a;
+        b.duration = 2 * b.tAcc;
+    } else {
+        b.vPeak = v;
+        b.tAcc = v / a;
+        b.duration = 2 * b.tAcc + (b.length - v * v / a) / v;
+    }
+    planner_.push_back(b);
+}
+
+double GrblSim::along(const Block& b, double t) const {
+    const double a = o_.accel;
+    if (t <= 0) return 0;
+    if (t >= b.duration) return b.length;
+    if (t < b.tAcc) return 0.5 * a * t * t;
+    const double sAcc = 0.5 * a * b.tAcc * b.tAcc;
+    const double tCruise = b.duration - 2 * b.tAcc;
+    if (t < b.tAcc + tCruise) return sAcc + b.vPeak * (t - b.tAcc);
+    const double td = b.duration - t;
+    return b.length - 0.5 * a * td * td;
+}
+
+void GrblSim::advance(double dt) {
+    if (state_ == State::Hold || state_ == State::Alarm) {
+        t_ += dt;
+        return;
+    }
+    while (dt > 0 && !planner_.empty()) {
+        Block& b = planner_.front();
+        if (o_.alarmAfter >= 0 && !alarmFired_ && t_ >= o_.alarmAfter && !b.homing) {
+            alarmFired_ = true;
+            alarm(1, true);  // a hard limit in the middle of a move
+            return;
+        }
+        const double use = std::min(dt, b.duration - b.elapsed);
+        const double s0 = along(b, b.elapsed);
+        b.elapsed += use;
+        const double s1 = along(b, b.elapsed);
+        t_ += use;
+        dt -= use;
+        const double px = x_, py = y_;
+        if (b.length > 0) {
+            x_ = b.x0 + (b.x1 - b.x0) * (s1 / b.length);
+            y_ = b.y0 + (b.y1 - b.y0) * (s1 / b.length);
+        }
+        if (segment_ && (s1 != s0)) segment_(MotionSegment{px, py, x_, y_, t_});
+        if (b.elapsed >= b.duration) {
+            x_ = b.x1;
+            y_ = b.y1;
+            const bool homing = b.homing;
+            planner_.pop_front();
+            if (homing) {
+                homed_ = true;
+                pendingHomeOk_ = false;
+                state_ = State::Idle;
+                reply("ok");
+                processLines();
+            }
+        }
+    }
+    if (planner_.empty()) {
+        if (state_ == State::Run || state_ == State::Jog || state_ == State::Home) state_ = State::Idle;
+        t_ += dt;
+    }
+    processLines();  // room in the planner again
+}
+
+}  // namespace lithoscan::sim

@@ -1,0 +1,84 @@
+// The simulator's motion controller: enough of GRBL 1.1 that a GRBL client cannot tell it from
+// a controller on a real gantry (banner, ok/error:N, ALARM:N, [MSG:], '?' reports, $H, $X, $J=
+// jogs with cancel, '!' hold, '~' resume, 0x18 reset, soft limits, a 16-block planner behind a
+// 128-byte receive buffer), with trapezoidal moves at the commanded feed and acceleration.
+// Time runs at `speed` times the wall clock. Each move segment is handed to a listener, so the
+// sensor hub triggers its profiles from the encoder path exactly.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <string>
+
+namespace lithoscan::sim {
+
+struct MotionOptions {
+    double xMin = -40, xMax = 1090, yMin = -40, yMax = 590;  // machine travel, mm (board frame)
+    double homeX = -40, homeY = -40;
+    double accel = 800;          // mm/s^2
+    double maxFeed = 12000;      // mm/min
+    double seekFeed = 6000;      // mm/min, G0 and homing
+    bool homingRequired = true;  // $22=1: alarm at power-on until $H or $X
+    double alarmAfter = -1;      // s of simulated run time: a hard-limit alarm in the next move
+    std::size_t rxBuffer = 128;
+    std::size_t plannerBlocks = 16;
+};
+
+// A straight piece of the carriage's path, from (x0, y0) to (x1, y1), simulated time t1 (s).
+struct MotionSegment {
+    double x0, y0, x1, y1, t1;
+};
+
+class GrblSim {
+public:
+    using Output = std::function<void(const std::string&)>;
+    explicit GrblSim(MotionOptions options, Output out);
+
+    void receive(const std::uint8_t* data, std::size_t n);  // bytes from the host
+    void advance(double dt);                                  // simulated seconds
+    void powerGlitch();       // the link dropped: motion stops, position counts as lost
+    void onSegment(std::function<void(const MotionSegment&)> f) { segment_ = std::move(f); }
+
+    double x() const { return x_; }
+    double y() const { return y_; }
+    double time() const { return t_; }
+    std::uint64_t rxOverflows() const { return rxOverflows_; }
+
+private:
+    enum class State { Idle, Run, Hold, Jog, Alarm, Home };
+    struct Block {
+        double x0, y0, x1, y1, feed;  // feed mm/s
+        bool jog = false, homing = false;
+        double length = 0, duration = 0, elapsed = 0;
+        double vPeak = 0, tAcc = 0;
+    };
+    void realtime(std::uint8_t c);
+    void processLines();
+    bool processLine(const std::string& line);  // false: planner full, retry later
+    void reply(const std::string& s) { out_(s + "\r\n"); }
+    void reset();
+    void plan(Block b);
+    double along(const Block& b, double t) const;
+    void statusReport();
+    void alarm(int code, bool critical);
+
+    MotionOptions o_;
+    Output out_;
+    std::function<void(const MotionSegment&)> segment_;
+    std::string rx_;  // bytes received, not yet taken as lines
+    std::deque<Block> planner_;
+    State state_ = State::Alarm;
+    bool homed_ = false;
+    bool critical_ = false;   // hard limit: everything but reset is ignored
+    bool pendingHomeOk_ = false;
+    bool alarmFired_ = false;
+    bool absolute_ = true;
+    double feed_ = 0;         // modal F, mm/min
+    double x_, y_, t_ = 0;
+    std::uint64_t rxOverflows_ = 0;
+};
+
+}  // namespace lithoscan::sim
