@@ -17,5 +17,7 @@ void addSynthCommand(CLI::App& root);
 void addSynthBoardCommand(CLI::App& root);
 void addDemoCommand(CLI::App& root);
 void addReconstructCommand(CLI::App& root);
+void addPortsCommand(CLI::App& root);
+void addScanCommand(CLI::App& root);
 
 }  // namespace lithoscan::cli

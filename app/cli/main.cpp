@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
     cli::addSynthBoardCommand(app);
     cli::addReconstructCommand(app);
     cli::addDemoCommand(app);
+    cli::addPortsCommand(app);
+    cli::addScanCommand(app);
 
     // `help` and `help COMMAND` print the same text as --help.
     std::vector<std::string> helpTopic;

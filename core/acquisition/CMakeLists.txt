@@ -10,9 +10,13 @@ add_library(lithoscan_acquisition
   grbl_codes.cpp
   grbl_client.cpp
   head_model.cpp
+  sensor_client.cpp
+  journal.cpp
+  scan_plan.cpp
+  scan_session.cpp
 )
 target_include_directories(lithoscan_acquisition PUBLIC ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(lithoscan_acquisition
   PUBLIC lithoscan_synthetic Threads::Threads
-  PRIVATE PkgConfig::LIBSERIALPORT)
+  PRIVATE PkgConfig::LIBSERIALPORT nlohmann_json::nlohmann_json)
 lithoscan_warnings(lithoscan_acquisition)

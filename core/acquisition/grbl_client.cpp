@@ -112,7 +112,11 @@ bool GrblClient::writeRaw(std::string_view bytes) {
     return false;
 }
 
-bool GrblClient::requestStatus() { return writeRaw("?"); }
+bool GrblClient::requestStatus() {
+    if (!writeRaw("?")) return false;
+    ++statusRequests_;
+    return true;
+}
 bool GrblClient::feedHold() { return writeRaw("!"); }
 bool GrblClient::cycleStart() { return writeRaw("~"); }
 bool GrblClient::jogCancel() { return writeRaw("\x85"); }
@@ -122,6 +126,7 @@ bool GrblClient::softReset() {
     failAllInFlight("the motion controller was reset before answering");
     queue_.clear();
     sawBanner_ = false;
+    statusCount_ = statusRequests_;  // unanswered '?' are dropped by the reset too
     return writeRaw("\x18");
 }
 

@@ -101,6 +101,10 @@ public:
     // Waits until every line was answered and the machine reports Idle.
     GrblFailure waitIdle(std::chrono::milliseconds timeout);
 
+    // '?' requests sent and status reports received: GRBL answers them in order, so report n
+    // answers request n, and a report newer than a given request can be told apart.
+    std::uint64_t statusRequestsSent() const noexcept { return statusRequests_; }
+    std::uint64_t statusReportsReceived() const noexcept { return statusCount_; }
     std::size_t bytesInFlight() const noexcept { return inFlightBytes_; }
     std::size_t linesQueued() const noexcept { return queue_.size(); }
     const std::optional<GrblStatus>& lastStatus() const noexcept { return status_; }
@@ -131,7 +135,7 @@ private:
     std::uint64_t nextId_ = 1;
     std::deque<std::pair<std::uint64_t, GrblReply>> replies_;  // recent answers, bounded
     std::optional<GrblStatus> status_;
-    std::uint64_t statusCount_ = 0;
+    std::uint64_t statusCount_ = 0, statusRequests_ = 0;
     std::optional<int> alarm_;
     bool sawBanner_ = false;
     GrblFailure failure_;
