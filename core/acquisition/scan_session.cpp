@@ -229,6 +229,14 @@ struct ScanSession::Impl {
         });
         if (auto f = grbl->connect()) {
             if (f.kind == GrblFailure::Kind::Disconnected) throw LinkLost{f.message};
+            // A silent "controller" may be the sensor hub, which says nothing before a HELLO.
+            SensorClientOptions probe;
+            probe.helloAttempts = 1;
+            probe.replyTimeout = milliseconds(400);
+            SensorClient hub(*motionLink, probe);
+            if (!hub.connect())
+                throw Error("the device on the motion port " + opt.motionPort + " is a sensor hub (" + hub.hello().deviceId +
+                            "), not the GRBL controller: the --motion and --sensors ports look swapped");
             throw Error(f.message + " (port " + opt.motionPort + ")");
         }
         SensorClientOptions so;

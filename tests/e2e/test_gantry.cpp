@@ -1,0 +1,226 @@
+// The gantry end to end (issue 5, "done means"): lithoscan-gantry-sim on two pseudo-terminals,
+// lithoscan-cli scan against it. A clean scan keeps every profile exactly once; faults on the
+// line (corruption, drops, duplicates, a disconnect) and a SIGKILL halfway end with the same
+// points; wrong, silent and garbage devices give clear errors.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <random>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "acquisition/journal.h"
+#include "acquisition/pty.h"
+#include "acquisition/scan_session.h"
+#include "e2e/run_command.h"
+#include "e2e/sim_process.h"
+#include "io/mesh_io.h"
+#include "synthetic/board_scene.h"
+#include "synthetic/scene_json.h"
+#include "test_support.h"
+
+using namespace lithoscan;
+using lithoscan::test::runCommand;
+using lithoscan::test::ScratchDir;
+using lithoscan::test::SimProcess;
+
+namespace {
+
+// A small board and a region around its first tool, widened in y to three scan lines.
+struct Scene {
+    std::string file, region;
+};
+
+Scene makeScene(const ScratchDir& dir) {
+    synth::BoardOptions o;
+    o.artifacts = 2;
+    o.seed = 11;
+    o.maxLength = 60;
+    const auto scene = synth::makeBoardScene(o);
+    const auto path = dir / "scene.json";
+    synth::writeBoardScene(path, scene);
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (const auto& p : scene.artifacts[0].footprint) {
+        x0 = std::min(x0, p.x()); y0 = std::min(y0, p.y());
+        x1 = std::max(x1, p.x()); y1 = std::max(y1, p.y());
+    }
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%.1f,%.1f,%.1f,%.1f", std::max(0.0, x0 - 5), std::max(0.0, y0 - 60), std::min(1050.0, x1 + 5),
+                  std::min(550.0, std::max(0.0, y0 - 60) + 170));
+    return {path.string(), buf};
+}
+
+test::CommandResult scan(const SimProcess& sim, const std::filesystem::path& session, const std::string& region,
+                         const ScratchDir& dir, const std::string& extra = "") {
+    return runCommand(LITHOSCAN_CLI, "scan --quiet --motion '" + sim.motion() + "' --sensors '" + sim.sensors() + "' --session '" +
+                                         session.string() + "' --region " + region + " --pitch 0.5 " + extra,
+                      dir.path());
+}
+
+std::size_t expectedProfiles(const std::filesystem::path& session) {
+    const auto j = nlohmann::json::parse(test::slurp(session / "session.json"));
+    return j["profiles_expected"].get<std::size_t>();
+}
+
+}  // namespace
+
+TEST(Gantry, CleanScanKeepsEveryProfileExactlyOnce) {
+    ScratchDir dir;
+    const Scene scene = makeScene(dir);
+    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40"});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    const auto session = dir / "clean";
+    const auto r = scan(sim, session, scene.region, dir);
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err << sim.log();
+    const auto summary = acq::summariseJournal(session);
+    EXPECT_TRUE(summary.complete);
+    EXPECT_EQ(summary.duplicates, 0u);
+    EXPECT_EQ(summary.profiles, expectedProfiles(session));
+    EXPECT_NE(r.out.find("duplicates dropped 0, recovered by RESEND 0, rescans 0, reconnects 0"), std::string::npos) << r.out;
+    // The tool is in the region: every head measured some of it.
+    const auto cloud = readPointCloud(session / "points.ply");
+    ASSERT_TRUE(cloud.hasHeads());
+    std::array<std::size_t, 4> perHead{};
+    for (std::size_t i = 0; i < cloud.size(); ++i) ++perHead[static_cast<std::size_t>(cloud.head(i))];
+    for (int h = 0; h < 4; ++h) EXPECT_GT(perHead[h], 1000u) << "head " << h;
+}
+
+TEST(Gantry, FaultsOnTheLineEndWithTheSamePoints) {
+    ScratchDir dir;
+    const Scene scene = makeScene(dir);
+    double cleanSeconds = 0;
+    {
+        SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40"});
+        ASSERT_TRUE(sim.ready()) << sim.log();
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto r = scan(sim, dir / "clean", scene.region, dir);
+        cleanSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    }
+    // The disconnect comes about halfway through the scan (an input, not a checked timing).
+    char half[32];
+    std::snprintf(half, sizeof half, "%.2f", std::max(0.3, 0.45 * cleanSeconds));
+    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40", "--corrupt", "1e-3", "--drop", "0.01", "--duplicate", "0.01",
+                                "--disconnect-after", half});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    const auto session = dir / "faulty";
+    const auto r = scan(sim, session, scene.region, dir);
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err << sim.log();
+    EXPECT_NE(sim.log().find("fault: hanging up"), std::string::npos) << sim.log();
+    EXPECT_NE(r.out.find("reconnects 1"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("recovered by RESEND 0,"), std::string::npos) << r.out;  // drops were recovered
+    const auto summary = acq::summariseJournal(session);
+    EXPECT_TRUE(summary.complete);
+    EXPECT_EQ(summary.duplicates, 0u);
+    EXPECT_EQ(summary.profiles, expectedProfiles(session));
+    // Same points, bit for bit: the session orders them by place, not by arrival.
+    EXPECT_EQ(test::slurp(session / "points.ply"), test::slurp(dir / "clean" / "points.ply"));
+}
+
+TEST(Gantry, AScanKilledHalfwayResumesToTheSamePoints) {
+    ScratchDir dir;
+    const Scene scene = makeScene(dir);
+    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "15"});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    const auto clean = scan(sim, dir / "clean", scene.region, dir);
+    ASSERT_EQ(clean.exitCode, 0) << clean.out << clean.err;
+    const auto session = dir / "killed";
+    const std::size_t expected = expectedProfiles(dir / "clean");
+    // Start a scan and SIGKILL it once about half the profiles are in its journal.
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        const int devnull = ::open("/dev/null", O_WRONLY);
+        ::dup2(devnull, 1);
+        ::dup2(devnull, 2);
+        const std::string s = session.string(), m = sim.motion(), n = sim.sensors();
+        ::execl(LITHOSCAN_CLI, LITHOSCAN_CLI, "scan", "--motion", m.c_str(), "--sensors", n.c_str(), "--session", s.c_str(),
+                "--region", scene.region.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    std::size_t have = 0;
+    for (int i = 0; i < 600 && have < expected / 2; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (std::filesystem::exists(session / "journal.lsj")) have = acq::readJournal(session / "journal.lsj").entries.size();
+    }
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status));
+    const auto before = acq::summariseJournal(session);
+    ASSERT_FALSE(before.complete);
+    ASSERT_GT(before.profiles, 0u);
+    ASSERT_LT(before.profiles, expected);
+    const auto r = scan(sim, session, scene.region, dir, "--resume");
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err << sim.log();
+    EXPECT_NE(r.out.find("resuming: " + std::to_string(before.profiles) + " profiles"), std::string::npos) << r.out;
+    const auto after = acq::summariseJournal(session);
+    EXPECT_TRUE(after.complete);
+    EXPECT_EQ(after.duplicates, 0u);
+    EXPECT_EQ(after.profiles, expected);
+    EXPECT_EQ(test::slurp(session / "points.ply"), test::slurp(dir / "clean" / "points.ply"));
+}
+
+TEST(Gantry, AHardLimitAlarmStopsTheScanWithAResumableJournal) {
+    ScratchDir dir;
+    const Scene scene = makeScene(dir);
+    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40", "--alarm-after", "3"});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    const auto r = scan(sim, dir / "s", scene.region, dir);
+    EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
+    EXPECT_NE(r.err.find("limit switch was hit"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+}
+
+TEST(Gantry, WrongSilentAndGarbageDevicesGiveClearErrors) {
+    ScratchDir dir;
+    SimProcess sim(dir.path(), {"--artifacts", "0"});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    const std::string region = "0,0,100,100";
+    auto cli = [&](const std::string& motion, const std::string& sensors, const std::string& name) {
+        return runCommand(LITHOSCAN_CLI, "scan --motion '" + motion + "' --sensors '" + sensors + "' --session '" + (dir / name).string() +
+                                             "' --region " + region,
+                          dir.path());
+    };
+    // Swapped ports.
+    auto r = cli(sim.sensors(), sim.motion(), "swapped");
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("ports look swapped"), std::string::npos) << r.err;
+    // A port nobody answers on.
+    acq::PtyMaster silent;
+    r = cli(sim.motion(), silent.slavePath(), "silent");
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("does not answer"), std::string::npos) << r.err;
+    r = cli(silent.slavePath(), sim.sensors(), "silent-motion");
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("does not answer like a GRBL controller"), std::string::npos) << r.err;
+    // Line noise on the sensor port.
+    acq::PtyMaster noisy;
+    std::atomic<bool> stop{false};
+    std::thread noise([&] {
+        std::mt19937 rng(5);
+        std::vector<std::uint8_t> junk(256);
+        while (!stop) {
+            for (auto& b : junk) b = static_cast<std::uint8_t>(rng());
+            noisy.write(junk, std::chrono::milliseconds(50));
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+    });
+    r = cli(sim.motion(), noisy.slavePath(), "noisy");
+    stop = true;
+    noise.join();
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("not the sensor-hub protocol"), std::string::npos) << r.err;
+    // A port that does not exist.
+    r = cli((dir / "nope").string(), sim.sensors(), "nope");
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("cannot open the motion port"), std::string::npos) << r.err;
+}
+
+TEST(Gantry, PortsListsOrExplains) {
+    ScratchDir dir;
+    const auto r = runCommand(LITHOSCAN_CLI, "ports", dir.path());
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_FALSE(r.out.empty());
+}
