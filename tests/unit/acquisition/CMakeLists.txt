@@ -1,4 +1,4 @@
 # Tests of core/acquisition: one executable per source file.
-foreach(name cobs crc32 hub_protocol transport grbl_client)
+foreach(name cobs crc32 hub_protocol transport grbl_client journal scan_plan head_model)
   lithoscan_unit_test(test_acquisition_${name} SOURCES test_${name}.cpp LIBS lithoscan_acquisition)
 endforeach()

@@ -14,6 +14,7 @@ class FakeTransport final : public acq::Transport {
 public:
     std::string written;                                  // everything the client wrote
     std::function<void(FakeTransport&, std::string_view)> device;  // reacts to each write
+    std::function<void(FakeTransport&)> idle;  // called by a read that finds nothing (lets time pass)
     bool hungUp = false;
     int reads = 0;
 
@@ -21,6 +22,7 @@ public:
 
     acq::IoResult read(std::span<std::uint8_t> buffer, std::chrono::milliseconds) override {
         ++reads;
+        if (pending_.empty() && idle && !hungUp) idle(*this);
         if (pending_.empty()) {
             if (hungUp) return {acq::IoStatus::Disconnected, 0, "the other end hung up"};
             return {acq::IoStatus::Timeout, 0, {}};
