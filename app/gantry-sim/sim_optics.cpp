@@ -111,9 +111,14 @@ void ProfileCaster::castHead(int head, LineRaster& line, const std::vector<const
     };
     const std::int64_t cells = line.rows * n;
     std::vector<float> range(static_cast<std::size_t>(cells), std::numeric_limits<float>::infinity());
+    std::vector<const Tri*> hit(static_cast<std::size_t>(cells), nullptr);
     for (const Tri* t : band)
         rasterise(toGrid(t->a), toGrid(t->b), toGrid(t->c), n, line.rows, [&](std::int64_t c, double r) {
-            if (r > 0 && r < range[static_cast<std::size_t>(c)]) range[static_cast<std::size_t>(c)] = static_cast<float>(r);
+            const auto i = static_cast<std::size_t>(c);
+            if (r > 0 && r < range[i]) {
+                range[i] = static_cast<float>(r);
+                hit[i] = t;
+            }
         });
 
     // Shadow map along the camera direction: depth = dot(p, camera), larger is nearer.
@@ -160,6 +165,12 @@ void ProfileCaster::castHead(int head, LineRaster& line, const std::vector<const
         for (int i = 0; i < n; ++i) {
             const float r = range[static_cast<std::size_t>(k * n + i)];
             if (!std::isfinite(r)) continue;
+            // The lit face must face both the laser and the camera (a face turned away from the
+            // camera is never seen, however small the shadow map's bias), and nothing may stand
+            // between it and the camera.
+            const Tri* t = hit[static_cast<std::size_t>(k * n + i)];
+            const Eigen::Vector3d normal = (t->b - t->a).cross(t->c - t->a);
+            if (normal.dot(g.laser) >= 0 || normal.dot(cam) <= 0) continue;
             const Eigen::Vector3d p = base + Eigen::Vector3d(k * pitch, 0, 0) + ((i - iCentre) * spacing) * g.lateral + double(r) * g.laser;
             if (!seenByCamera(p)) continue;
             // Deterministic noise: the same place always measures the same.

@@ -1,0 +1,246 @@
+// The simulator's pieces (app/gantry-sim) without pseudo-terminals: the optics measure a
+// sphere of known size where both laser and camera see it, the motion controller behaves as
+// GRBL 1.1 for the GRBL client, and the hub and the sensor client recover every profile
+// through drops, duplicates and corruption.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <thread>
+
+#include "acquisition/grbl_client.h"
+#include "acquisition/sensor_client.h"
+#include "fake_transport.h"
+#include "gantry-sim/sim_hub.h"
+#include "gantry-sim/sim_motion.h"
+#include "gantry-sim/sim_optics.h"
+#include "gantry-sim/sim_scene.h"
+
+using namespace lithoscan;
+using namespace lithoscan::acq;
+using namespace lithoscan::sim;
+using lithoscan::test::FakeTransport;
+using namespace std::chrono_literals;
+
+namespace {
+
+OpticsOptions exact() {
+    OpticsOptions o;
+    o.noiseSigma = 0;
+    o.dropout = 0;
+    return o;
+}
+
+}  // namespace
+
+TEST(GantrySimOptics, ASphereIsMeasuredOnItsSurfaceWhereLaserAndCameraSeeIt) {
+    const CalibrationSphere s{500, 300, 12.5};
+    const SimHeads heads = makeSimHeads(0);
+    ProfileCaster caster(sphereMesh(s, 64), heads.truth, exact(), -40, 1090);
+    const Eigen::Vector3d centre(s.x, s.y, s.radius);
+    for (std::int32_t yUm : {300000, 295000, 310000}) {
+        const auto line = caster.line(yUm, 250, 2);
+        for (int h = 0; h < 4; ++h) {
+            const auto& g = heads.truth[h];
+            const double glass = h >= 2 ? refractionOffset(exact(), std::acos(std::abs(g.laser.z()))) : 0.0;
+            std::size_t n = 0;
+            for (std::int64_t k = line->kMin; k < line->kMin + line->rows; ++k) {
+                const auto* r = line->profile(h, k);
+                for (int i = 0; i < line->points; ++i) {
+                    if (r[i] == 0) continue;
+                    ++n;
+                    const double range = r[i] * kRangeUnit + glass;  // undo the glass's shortening
+                    const Eigen::Vector3d p = Eigen::Vector3d(k * 0.25, yUm * 1e-3, 0) + g.origin +
+                                              lateralOf(i, line->points, 0.2) * g.lateral + range * g.laser;
+                    const Eigen::Vector3d normal = (p - centre).normalized();
+                    ASSERT_NEAR((p - centre).norm(), s.radius, 0.02) << "head " << h;
+                    // Seen by the laser (it faces the laser) and by the camera; the tolerance is
+                    // the facets' deviation from the analytic normal (64 rings: pi/64).
+                    EXPECT_LT(normal.dot(g.laser), 0.05);
+                    EXPECT_GT(normal.dot(g.camera), -0.05);
+                }
+            }
+            EXPECT_GT(n, 1000u) << "head " << h << " line " << yUm;
+        }
+    }
+}
+
+TEST(GantrySimOptics, HeadsUnderTheGlassSeeTheRefractionOffset) {
+    const OpticsOptions o;
+    const double d = refractionOffset(o, 30 * 3.14159265358979 / 180);
+    EXPECT_NEAR(d, 8.0 * (1 - std::cos(0.5235987756) / std::sqrt(1.52 * 1.52 - 0.25)), 1e-9);
+    EXPECT_GT(d, 3.0);
+    EXPECT_LT(d, 3.3);
+    EXPECT_DOUBLE_EQ(refractionOffset(o, 0.0), 8.0 * (1 - 1 / 1.52));
+}
+
+TEST(GantrySimOptics, MeasuringAgainGivesTheSameRanges) {
+    const CalibrationSphere s{200, 100, 10};
+    const SimHeads heads = makeSimHeads(7);
+    OpticsOptions o;  // with noise and dropouts
+    ProfileCaster a(sphereMesh(s), heads.truth, o, -40, 1090), b(sphereMesh(s), heads.truth, o, -40, 1090);
+    const auto la = a.line(100000, 500, 5), lb = b.line(100000, 500, 5);
+    for (int h = 0; h < 4; ++h) EXPECT_EQ(la->ranges[h], lb->ranges[h]);
+    EXPECT_EQ(a.line(100000, 500, 5).get(), la.get());  // cached
+}
+
+TEST(GantrySimHeads, TheFactoryCalibrationIsSlightlyWrongOnPurpose) {
+    const SimHeads s = makeSimHeads(7);
+    for (int h = 0; h < 4; ++h) {
+        const auto reported = geometryFromCalibration(s.reported[h]);
+        const double offset = (reported.origin - s.truth[h].origin).norm();
+        const double angle = std::acos(std::min(1.0, reported.laser.dot(s.truth[h].laser)));
+        EXPECT_GT(offset + angle, 1e-4) << h;
+        EXPECT_LT(offset, 0.3 * std::sqrt(3.0) + 1e-6) << h;
+        EXPECT_LT(angle, 0.002 * std::sqrt(3.0) * 2) << h;
+    }
+    const SimHeads exactHeads = makeSimHeads(0);
+    EXPECT_NEAR((geometryFromCalibration(exactHeads.reported[0]).origin - exactHeads.truth[0].origin).norm(), 0, 1e-6);
+}
+
+namespace {
+
+// The GRBL client talking to the simulated controller through a fake line; every idle read
+// lets 20 ms of simulated time pass.
+struct MotionRig {
+    FakeTransport line;
+    std::unique_ptr<GrblSim> grbl;
+    explicit MotionRig(MotionOptions o = {}) {
+        grbl = std::make_unique<GrblSim>(o, [this](const std::string& s) { line.push(s); });
+        line.device = [this](FakeTransport&, std::string_view s) {
+            grbl->receive(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
+        };
+        line.idle = [this](FakeTransport&) { grbl->advance(0.02); };
+    }
+};
+
+}  // namespace
+
+TEST(GantrySimMotion, BehavesAsGrbl11ForTheClient) {
+    MotionRig rig;
+    GrblClient c(rig.line);
+    ASSERT_FALSE(c.connect());
+    EXPECT_EQ(c.version(), "1.1h");
+    EXPECT_EQ(c.lastStatus()->state, GrblState::Alarm);  // homing required at power-on
+    const auto locked = c.command("G1 X10 F1000", 1s);
+    EXPECT_EQ(locked.error, 9);
+    ASSERT_FALSE(c.home(10s));
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], -40.0);
+    // Stream many short moves: character counting keeps the 128-byte buffer from overflowing.
+    for (int i = 0; i < 60; ++i) c.moveTo(10.0 + i, 20.0 + (i % 3), 6000);
+    EXPECT_LE(c.bytesInFlight(), 128u);
+    ASSERT_FALSE(c.waitIdle(30s));
+    EXPECT_EQ(rig.grbl->rxOverflows(), 0u);
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], 69.0);
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[1], 22.0);
+    EXPECT_NEAR(rig.grbl->x(), 69.0, 1e-9);
+}
+
+TEST(GantrySimMotion, SoftLimitsJogCancelAndHardLimits) {
+    MotionRig rig;
+    GrblClient c(rig.line);
+    ASSERT_FALSE(c.connect());
+    ASSERT_FALSE(c.unlock());
+    EXPECT_EQ(c.command("$J=G91 X5000 Y0 F1000", 1s).error, 15);  // jog past the travel
+    const auto jog = c.jog(500, 0, 600);
+    ASSERT_TRUE(c.waitReply(jog, 1s));
+    for (int i = 0; i < 20; ++i) c.pump(0ms);
+    c.jogCancel();
+    ASSERT_FALSE(c.waitIdle(5s));
+    EXPECT_LT(c.lastStatus()->mpos[0], 400.0);  // stopped well before the jog's end
+    c.moveTo(2000, 0, 1000);                    // soft limit
+    const auto f = c.waitIdle(2s);
+    EXPECT_EQ(f.kind, GrblFailure::Kind::Alarm);
+    EXPECT_NE(f.message.find("travel"), std::string::npos) << f.message;
+
+    MotionOptions o;
+    o.alarmAfter = 0.5;
+    MotionRig hard(o);
+    GrblClient h(hard.line);
+    ASSERT_FALSE(h.connect());
+    ASSERT_FALSE(h.unlock());
+    h.moveTo(800, 0, 3000);
+    const auto alarm = h.waitIdle(20s);
+    EXPECT_EQ(alarm.kind, GrblFailure::Kind::Alarm);
+    EXPECT_EQ(h.alarm(), 1);
+    EXPECT_EQ(h.command("G1 X1 F100", 300ms).ok, false);  // ignored until a reset
+}
+
+namespace {
+
+// The sensor client talking to the simulated hub through a fake line.
+struct HubRig {
+    ProfileCaster caster;
+    std::unique_ptr<HubSim> hub;
+    FakeTransport line;
+    double now = 0;
+    HubRig(FaultOptions faults)
+        : caster(sphereMesh({100, 50, 12.5}), makeSimHeads(3).truth, OpticsOptions{}, -40, 1090) {
+        const auto heads = makeSimHeads(3);
+        hub = std::make_unique<HubSim>(caster, std::vector<HeadCalibration>(heads.reported.begin(), heads.reported.end()), faults,
+                                       [this](const std::vector<std::uint8_t>& w) {
+                                           line.push(std::string_view(reinterpret_cast<const char*>(w.data()), w.size()));
+                                       },
+                                       nullptr);
+        line.device = [this](FakeTransport&, std::string_view s) {
+            hub->receive(reinterpret_cast<const std::uint8_t*>(s.data()), s.size(), now);
+        };
+        line.idle = [this](FakeTransport&) {
+            now += 0.005;
+            hub->tick(now);
+        };
+    }
+};
+
+}  // namespace
+
+TEST(GantrySimHub, EveryProfileArrivesOnceThroughDropsDuplicatesAndCorruption) {
+    FaultOptions faults;
+    faults.drop = 0.05;
+    faults.duplicate = 0.05;
+    faults.corrupt = 1e-3;
+    HubRig rig(faults);
+    SensorClient c(rig.line);
+    ASSERT_FALSE(c.connect()) << c.failure().message;
+    EXPECT_EQ(c.hello().deviceId, "LSHUB-SIM-0001");
+    ConfigMessage cfg;
+    cfg.pitchUm = 500;
+    cfg.lateralStep = 5;
+    ASSERT_FALSE(c.configure(cfg));
+    std::map<std::uint32_t, int> got;
+    std::map<std::tuple<int, int, int>, int> places;
+    c.onProfile([&](std::uint32_t s, const ProfileMessage& p) {
+        ++got[s];
+        ++places[{p.head, p.encoderXUm, p.encoderYUm}];
+    });
+    ASSERT_FALSE(c.start());
+    const std::uint32_t first = c.lastMark();
+    // The carriage crosses x = 50 .. 150 at y = 50 in 1 mm segments.
+    for (double x = 50; x < 150; x += 1) {
+        rig.hub->onSegment(MotionSegment{x, 50, x + 1, 50, x});
+        c.pump(0ms);
+    }
+    ASSERT_FALSE(c.stop());
+    const std::uint32_t end = c.lastMark();
+    EXPECT_EQ(end - first, 200u * 4u);  // a trigger every 0.5 mm, four heads
+    // RESEND runs on the client's clock (50 ms, then every 300 ms): give it real time.
+    for (int i = 0; i < 600 && !c.settled(end); ++i) {
+        c.pump(1ms);
+        std::this_thread::sleep_for(5ms);
+    }
+    EXPECT_TRUE(c.settled(end));
+    EXPECT_TRUE(c.takeLost().empty());
+    EXPECT_EQ(got.size(), end - first);
+    for (const auto& [s, n] : got) EXPECT_EQ(n, 1) << s;
+    EXPECT_EQ(places.size(), end - first);
+    EXPECT_GT(c.stats().recovered, 0u);
+    EXPECT_GT(c.stats().duplicates, 0u);
+}
+
+TEST(GantrySimHub, RequestsOutOfOrderAreRefusedInWords) {
+    HubRig rig(FaultOptions{});
+    SensorClient c(rig.line);
+    ASSERT_FALSE(c.connect());
+    const auto f = c.start();  // START before CONFIG
+    EXPECT_EQ(f.kind, SensorFailure::Kind::Refused);
+    EXPECT_NE(f.message.find("CONFIG before START"), std::string::npos) << f.message;
+}
