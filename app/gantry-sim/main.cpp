@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
     app.add_option("--stall", faults.stall, "Probability per profile that the hub stalls for --stall-ms")->check(CLI::Range(0.0, 1.0));
     app.add_option("--stall-ms", faults.stallMs, "Length of a stall, ms");
     app.add_option("--fault-seed", faults.seed, "Seed of the fault injection");
+    app.add_option("--ring", faults.ringSize, "Profiles the hub keeps for RESEND (a small ring makes losses unrecoverable)")
+        ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
     app.add_option("--disconnect-after", disconnectAfter, "Hang up both links this many seconds after the first HELLO, once; then accept a reconnect");
     app.add_option("--alarm-after", alarmAfter, "Raise a hard-limit alarm in the first move after this many simulated seconds");
     app.add_option("--noise", optics.noiseSigma, "Gaussian range noise, mm");

@@ -156,7 +156,7 @@ void HubSim::emitProfiles(std::int64_t k, double y, double t) {
         auto payload = p.encode();
         const std::uint32_t seq = nextSeq_++;
         ring_.emplace_back(seq, payload);
-        if (ring_.size() > kRingSize) ring_.pop_front();
+        if (ring_.size() > faults_.ringSize) ring_.pop_front();
         ++profilesSent_;
         send(static_cast<std::uint8_t>(MessageType::Profile), seq, std::move(payload), true);
     }

@@ -24,6 +24,7 @@ struct FaultOptions {
     double duplicate = 0;  // probability per PROFILE of being sent twice
     double stall = 0;      // probability per PROFILE that the line stalls for stallMs
     int stallMs = 300;
+    std::size_t ringSize = 8192;  // profiles kept for RESEND (docs/protocol.md: 8192)
     std::uint64_t seed = 99;
 };
 
@@ -62,7 +63,6 @@ private:
     std::uint8_t version_ = acq::kProtocolVersion;
     std::uint32_t nextSeq_ = 0;
     std::deque<std::pair<std::uint32_t, std::vector<std::uint8_t>>> ring_;  // seq, PROFILE payload
-    static constexpr std::size_t kRingSize = 8192;
     double lastHeard_ = 0, lastBeat_ = 0, now_ = 0;
     std::uint64_t profilesSent_ = 0;
 };

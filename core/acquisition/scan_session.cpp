@@ -362,8 +362,9 @@ struct ScanSession::Impl {
         if (!grbl->pump(milliseconds(0))) throw LinkLost{grbl->failure().message};
     }
 
-    void handlePause() {
-        if (!pauseWanted) return;
+    // Returns true when the session was paused (the carriage stood still meanwhile).
+    bool handlePause() {
+        if (!pauseWanted) return false;
         grbl->feedHold();
         setState(SessionState::Paused, "paused");
         while (pauseWanted) {
@@ -372,6 +373,7 @@ struct ScanSession::Impl {
         }
         grbl->cycleStart();
         setState(SessionState::Scanning, "resumed");
+        return true;
     }
 
     // Waits until the moves sent are done and the machine is Idle, pumping the sensor link.
@@ -384,7 +386,7 @@ struct ScanSession::Impl {
         auto nextPoll = Clock::now();
         for (;;) {
             checkStop();
-            handlePause();
+            if (handlePause()) lastMove = Clock::now();  // standing still while paused is no stall
             pumpBoth(milliseconds(2));
             if (auto a = grbl->alarm())
                 throw Error("motion controller: " + grblAlarmText(*a) + ". The journal is kept: after checking the gantry, resume with --resume");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <sys/wait.h>
 #include <cstdio>
 #include <random>
 #include <thread>
@@ -117,6 +118,65 @@ TEST(Gantry, FaultsOnTheLineEndWithTheSamePoints) {
     EXPECT_EQ(summary.profiles, expectedProfiles(session));
     // Same points, bit for bit: the session orders them by place, not by arrival.
     EXPECT_EQ(test::slurp(session / "points.ply"), test::slurp(dir / "clean" / "points.ply"));
+}
+
+TEST(Gantry, ProfilesThatCannotBeRecoveredAreRescannedNotSkipped) {
+    ScratchDir dir;
+    const Scene scene = makeScene(dir);
+    {
+        SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40"});
+        ASSERT_TRUE(sim.ready()) << sim.log();
+        ASSERT_EQ(scan(sim, dir / "clean", scene.region, dir).exitCode, 0);
+    }
+    // A one-profile ring: a dropped profile is almost never resendable.
+    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40", "--drop", "0.002", "--ring", "1"});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    const auto session = dir / "lossy";
+    const auto r = scan(sim, session, scene.region, dir);
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err << sim.log();
+    EXPECT_NE(r.out.find("could not be recovered by RESEND: the line is rescanned"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("rescans 0,"), std::string::npos) << r.out;
+    const auto summary = acq::summariseJournal(session);
+    EXPECT_EQ(summary.duplicates, 0u);
+    EXPECT_EQ(summary.profiles, expectedProfiles(session));
+    EXPECT_EQ(test::slurp(session / "points.ply"), test::slurp(dir / "clean" / "points.ply"));
+}
+
+TEST(Gantry, ASessionPausesAndResumes) {
+    ScratchDir dir;
+    const Scene scene = makeScene(dir);
+    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "10"});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    acq::SessionOptions o;
+    o.motionPort = sim.motion();
+    o.sensorsPort = sim.sensors();
+    o.sessionDir = dir / "paused";
+    double x0, y0, x1, y1;
+    ASSERT_EQ(std::sscanf(scene.region.c_str(), "%lf,%lf,%lf,%lf", &x0, &y0, &x1, &y1), 4);
+    o.region = {x0, y0, x1, y1};
+    acq::ScanSession session(o);
+    std::atomic<std::size_t> frames{0};
+    std::atomic<bool> sawPaused{false};
+    std::size_t framesWhenPaused = 0, framesAfterPause = 0;
+    session.onFrame([&](const acq::SessionFrame&) { ++frames; });
+    session.onProgress([&](const acq::SessionProgress& p) {
+        if (p.state == acq::SessionState::Paused) sawPaused = true;
+    });
+    std::thread controller([&] {
+        while (frames < 200) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        session.pause();
+        while (!sawPaused) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let a last in-flight profile land
+        framesWhenPaused = frames;
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+        framesAfterPause = frames;
+        session.resume();
+    });
+    session.run();
+    controller.join();
+    EXPECT_EQ(session.state(), acq::SessionState::Done);
+    EXPECT_EQ(framesAfterPause, framesWhenPaused);  // the carriage stood still: no profiles
+    EXPECT_EQ(frames, session.plan().profilesExpected());
 }
 
 TEST(Gantry, AScanKilledHalfwayResumesToTheSamePoints) {
