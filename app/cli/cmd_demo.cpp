@@ -1,5 +1,6 @@
-// lithoscan-cli demo: the headless main job. Until the gantry simulator and the whole-board
-// pipeline exist (issues 5 and 6), it lays synthetic tools on the board, "scans" each one with
+// lithoscan-cli demo: the headless main job. It lays synthetic tools on the board, scans the
+// board on the simulated gantry (lithoscan-gantry-sim, issue 5; board-scan.ply), and, until the
+// whole-board pipeline exists (issue 6: grouping, registration, merging), "scans" each tool with
 // the scan sampler, reconstructs it, and writes clouds, meshes and the scene into a folder.
 #include <chrono>
 #include <filesystem>
@@ -10,6 +11,7 @@
 
 #include "base/error.h"
 #include "cli/command.h"
+#include "cli/demo_gantry.h"
 #include "io/mesh_io.h"
 #include "mesh/mesh_stats.h"
 #include "mesh/surface_distance.h"
@@ -28,6 +30,8 @@ struct DemoArgs {
     std::uint64_t seed = 1;
     double spacing = 0.3;
     double noise = 0.02;
+    bool gantry = true;
+    double gantryPitch = 1.0;
 };
 
 void runDemo(const DemoArgs& a) {
@@ -46,6 +50,7 @@ void runDemo(const DemoArgs& a) {
     synth::writeBoardScene(scenePath, scene);
     std::cout << "demo: " << scene.artifacts.size() << " synthetic stone tools on the " << scene.boardWidth << " x "
               << scene.boardDepth << " mm board (seed " << a.seed << ") -> " << scenePath.string() << "\n";
+    if (a.gantry) scanOnSimulatedGantry(scene, scenePath, a.out, a.gantryPitch);
     std::cout << "  scanning at " << a.spacing << " mm with " << a.noise << " mm noise, then reconstructing\n\n";
     std::cout << std::left << std::setw(4) << "id" << std::setw(14) << "type" << std::right << std::setw(9) << "length"
               << std::setw(9) << "points" << std::setw(10) << "triangles" << std::setw(8) << "layers" << std::setw(7)
@@ -88,6 +93,8 @@ void addDemoCommand(CLI::App& root) {
     cmd->add_option("--seed", args->seed, "Seed of the board")->capture_default_str();
     cmd->add_option("--spacing", args->spacing, "Scan spacing in mm")->check(CLI::Range(0.05, 5.0))->capture_default_str();
     cmd->add_option("--noise", args->noise, "Scan noise in mm")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+    cmd->add_flag("--gantry,!--no-gantry", args->gantry, "Also scan the board on lithoscan-gantry-sim (default on)");
+    cmd->add_option("--gantry-pitch", args->gantryPitch, "Pitch of the gantry scan in mm")->capture_default_str();
     cmd->callback([args] { runDemo(*args); });
 }
 

@@ -3,7 +3,7 @@ add_executable(test_e2e_cli test_cli.cpp)
 target_link_libraries(test_e2e_cli PRIVATE lithoscan_io nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_include_directories(test_e2e_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(test_e2e_cli PRIVATE LITHOSCAN_CLI="$<TARGET_FILE:lithoscan-cli>")
-add_dependencies(test_e2e_cli lithoscan-cli)
+add_dependencies(test_e2e_cli lithoscan-cli lithoscan-gantry-sim)
 lithoscan_warnings(test_e2e_cli)
 gtest_discover_tests(test_e2e_cli PROPERTIES LABELS e2e DISCOVERY_TIMEOUT 60)
 

@@ -193,4 +193,7 @@ TEST(Cli, DemoScansAndReconstructsABoard) {
         EXPECT_TRUE(found) << suffix;
     }
     EXPECT_NE(r.out.find("p95 err"), std::string::npos) << r.out;
+    // The board was also scanned on the simulated gantry (issue 5).
+    EXPECT_NE(r.out.find("gantry: "), std::string::npos) << r.out;
+    EXPECT_GT(readPointCloud(out / "board-scan.ply").size(), 1000u);
 }
