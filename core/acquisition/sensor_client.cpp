@@ -179,6 +179,7 @@ SensorFailure SensorClient::stop() {
 void SensorClient::resetStream() {
     haveExpected_ = false;
     missing_.clear();
+    givenUp_.clear();
 }
 
 void SensorClient::markMissingUpTo(std::uint32_t next) {
@@ -213,6 +214,8 @@ void SensorClient::handle(Frame&& f) {
         } else if (auto it = missing_.find(s); it != missing_.end()) {
             missing_.erase(it);
             ++stats_.recovered;
+        } else if (givenUp_.erase(s)) {
+            ++stats_.recovered;  // late: the session may already plan a rescan, and drops it by place
         } else {
             ++stats_.duplicates;
             return;
@@ -249,6 +252,8 @@ void SensorClient::serviceResends() {
         if (now - (m.attempts == 0 ? m.seen : m.lastAsked) >= wait) {
             if (m.attempts >= opt_.resendAttempts) {
                 lost_.push_back(it->first);
+                givenUp_.insert(it->first);
+                if (givenUp_.size() > 65536) givenUp_.erase(givenUp_.begin());
                 ++stats_.lost;
                 it = missing_.erase(it);
                 continue;

@@ -10,6 +10,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,7 @@ private:
     std::uint32_t expected_ = 0;
     std::map<std::uint32_t, Missing> missing_;
     std::vector<std::uint32_t> lost_;
+    std::set<std::uint32_t> givenUp_;  // reported lost; still accepted if they turn up late
     std::chrono::steady_clock::time_point lastFrame_, lastBeatSent_;
     std::vector<std::uint8_t> raw_;    // first bytes received, to name a wrong device
     std::uint64_t framesSeen_ = 0;
