@@ -2,7 +2,7 @@
 # unit tests can drive the motion controller, the hub and the optics without ptys.
 add_library(lithoscan_gantry_sim STATIC sim_motion.cpp sim_hub.cpp sim_optics.cpp sim_scene.cpp)
 target_include_directories(lithoscan_gantry_sim PUBLIC ${CMAKE_SOURCE_DIR}/app)
-target_link_libraries(lithoscan_gantry_sim PUBLIC lithoscan_acquisition PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
+target_link_libraries(lithoscan_gantry_sim PUBLIC lithoscan_acquisition lithoscan_synthetic PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
 lithoscan_warnings(lithoscan_gantry_sim)
 
 add_executable(lithoscan-gantry-sim main.cpp)

@@ -17,6 +17,6 @@ add_library(lithoscan_acquisition
 )
 target_include_directories(lithoscan_acquisition PUBLIC ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(lithoscan_acquisition
-  PUBLIC lithoscan_synthetic Threads::Threads
+  PUBLIC lithoscan_geometry Threads::Threads
   PRIVATE PkgConfig::LIBSERIALPORT nlohmann_json::nlohmann_json)
 lithoscan_warnings(lithoscan_acquisition)

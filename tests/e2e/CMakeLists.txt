@@ -9,7 +9,7 @@ gtest_discover_tests(test_e2e_cli PROPERTIES LABELS e2e DISCOVERY_TIMEOUT 60)
 
 # The gantry (issue 5): lithoscan-gantry-sim on pseudo-terminals, lithoscan-cli scan against it.
 add_executable(test_e2e_gantry test_gantry.cpp)
-target_link_libraries(test_e2e_gantry PRIVATE lithoscan_acquisition lithoscan_io nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_link_libraries(test_e2e_gantry PRIVATE lithoscan_acquisition lithoscan_synthetic lithoscan_io nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_include_directories(test_e2e_gantry PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(test_e2e_gantry PRIVATE LITHOSCAN_CLI="$<TARGET_FILE:lithoscan-cli>"
                            LITHOSCAN_GANTRY_SIM="$<TARGET_FILE:lithoscan-gantry-sim>")
