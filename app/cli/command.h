@@ -18,5 +18,7 @@ void addSynthBoardCommand(CLI::App& root);
 void addDemoCommand(CLI::App& root);
 void addReconstructCommand(CLI::App& root);
 void addFillHolesCommand(CLI::App& root);
+void addPortsCommand(CLI::App& root);
+void addScanCommand(CLI::App& root);
 
 }  // namespace lithoscan::cli

@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
     cli::addReconstructCommand(app);
     cli::addFillHolesCommand(app);
     cli::addDemoCommand(app);
+    cli::addPortsCommand(app);
+    cli::addScanCommand(app);
 
     // `help` and `help COMMAND` print the same text as --help.
     std::vector<std::string> helpTopic;

@@ -41,3 +41,10 @@ if(LITHOSCAN_BENCH_CGAL)
   target_compile_definitions(bench_hole_filling PRIVATE LITHOSCAN_WITH_CGAL)
   target_link_libraries(bench_hole_filling PRIVATE CGAL::CGAL CGAL::Eigen3_support)
 endif()
+
+# Sensor-hub frame decoder (issue 5): MB/s and the ratio to 50 MB/s.
+if(TARGET benchmark::benchmark)
+  add_executable(bench_hub_decoder bench_hub_decoder.cpp)
+  target_link_libraries(bench_hub_decoder PRIVATE lithoscan_acquisition benchmark::benchmark)
+  lithoscan_warnings(bench_hub_decoder)
+endif()
