@@ -74,8 +74,8 @@ void runScan(const ScanArgs& a) {
     writePointCloud(out, points);
     std::cout << "scan complete: " << session.plan().profilesExpected() << " profiles (" << s.resumedProfiles
               << " from the journal), " << points.size() << " points -> " << out.string() << "\n"
-              << "  duplicates dropped " << s.duplicatesDropped << ", recovered by RESEND " << s.resendRecovered << ", rescans "
-              << s.rescans << ", reconnects " << s.reconnects << ", undecodable frames " << s.decodeErrors << "\n";
+              << "  duplicates dropped " << s.streamDuplicates + s.duplicatesDropped << ", recovered by RESEND " << s.resendRecovered
+              << ", rescans " << s.rescans << ", reconnects " << s.reconnects << ", undecodable frames " << s.decodeErrors << "\n";
 }
 
 }  // namespace

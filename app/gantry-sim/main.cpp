@@ -157,7 +157,10 @@ int main(int argc, char** argv) {
             service(mi, motionPty, motionClient, true);
             service(si, sensorsPty, sensorsClient, false);
             const auto now = Clock::now();
-            grbl.advance(std::chrono::duration<double>(now - last).count() * speed);
+            // At most 10 ms of wall time per turn: the hub's bursts stay short, so requests
+            // (RESEND, STOP) and heartbeats are served promptly. A host that cannot keep up
+            // slows simulated time down instead of letting the hub's backlog grow.
+            grbl.advance(std::min(0.01, std::chrono::duration<double>(now - last).count()) * speed);
             last = now;
             hub.tick(wall());
             if (disconnectAfter >= 0 && !disconnected && firstHello >= 0 && wall() - firstHello >= disconnectAfter) {

@@ -1,6 +1,9 @@
 #include "gantry-sim/sim_optics.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -86,7 +89,11 @@ std::shared_ptr<const LineRaster> ProfileCaster::line(std::int32_t yUm, std::uin
         if (t.yMin > y + half) break;
         if (t.yMax >= y - half) band.push_back(&t);
     }
+    const auto t0 = std::chrono::steady_clock::now();
     tbb::parallel_for(0, 4, [&](int h) { castHead(h, *line, band); });
+    if (std::getenv("LITHOSCAN_SIM_VERBOSE"))
+        std::fprintf(stderr, "optics: line y=%.3f mm, %zu triangles, %.3f s\n", y, band.size(),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     std::lock_guard lock(mutex_);
     cache_.push_back(line);
     if (cache_.size() > 3) cache_.erase(cache_.begin());

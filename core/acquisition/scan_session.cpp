@@ -207,7 +207,16 @@ struct ScanSession::Impl {
         return std::move(std::get<std::unique_ptr<Transport>>(r));
     }
 
+    // Adds the sensor link's counters to the session's, once per connection.
+    void foldSensorStats() {
+        if (!sensors) return;
+        stats.streamDuplicates += sensors->stats().duplicates;
+        stats.resendRecovered += sensors->stats().recovered;
+        stats.decodeErrors += sensors->stats().decodeErrors;
+    }
+
     void closeLinks() {
+        foldSensorStats();
         sensors.reset();
         grbl.reset();
         if (motionLink) motionLink->close();
@@ -320,7 +329,6 @@ struct ScanSession::Impl {
     // ---- Frames ------------------------------------------------------------------------------
 
     void keep(const ProfileMessage& p) {
-        stats.decodeErrors = sensors ? sensors->stats().decodeErrors : 0;
         const auto it = lineOfY.find(p.encoderYUm);
         if (it == lineOfY.end() || p.encoderXUm % static_cast<std::int32_t>(plan.pitchUm) != 0) {
             ++stats.outsidePlan;
@@ -447,7 +455,6 @@ struct ScanSession::Impl {
         const auto deadline = Clock::now() + std::chrono::seconds(3);
         while (!sensors->settled(mark) && Clock::now() < deadline) pumpBoth(milliseconds(5));
         const auto lost = sensors->takeLost();
-        stats.resendRecovered = sensors->stats().recovered;
         if (!lost.empty()) log(std::to_string(lost.size()) + " profiles could not be recovered by RESEND: the line is rescanned");
     }
 

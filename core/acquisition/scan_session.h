@@ -63,8 +63,11 @@ struct SessionFrame {
 };
 
 struct SessionStats {
-    std::size_t profiles = 0, duplicatesDropped = 0, outsidePlan = 0, resumedProfiles = 0;
-    std::size_t reconnects = 0, rescans = 0, resendRecovered = 0, decodeErrors = 0;
+    std::size_t profiles = 0, duplicatesDropped = 0, outsidePlan = 0, resumedProfiles = 0;  // by place
+    std::size_t reconnects = 0, rescans = 0;
+    // From the sensor link, over every connection: profiles sent twice (dropped by sequence),
+    // recovered by RESEND, undecodable frames.
+    std::size_t streamDuplicates = 0, resendRecovered = 0, decodeErrors = 0;
     std::uint64_t journalTruncatedBytes = 0;
 };
 

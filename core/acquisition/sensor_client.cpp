@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdio>
-#include <cstdlib>
 #include <utility>
 
 namespace lithoscan::acq {
@@ -235,7 +233,6 @@ void SensorClient::handle(Frame&& f) {
         auto e = ErrorMessage::decode(f.payload);
         if (parsedOk(e) && std::get<ErrorMessage>(e).code == ErrorCode::ResendUnavailable) {
             const auto& m = std::get<ErrorMessage>(e);
-            if (std::getenv("LITHOSCAN_DEBUG_RESEND")) std::fprintf(stderr, "DEBUG unavailable %u +%u\n", m.detail, m.count);
             for (std::uint32_t s = m.detail; s != m.detail + m.count; ++s)
                 if (missing_.erase(s)) {
                     lost_.push_back(s);
@@ -254,7 +251,6 @@ void SensorClient::serviceResends() {
         const auto wait = m.attempts == 0 ? opt_.resendDelay : opt_.resendRetry;
         if (now - (m.attempts == 0 ? m.seen : m.lastAsked) >= wait) {
             if (m.attempts >= opt_.resendAttempts) {
-                if (std::getenv("LITHOSCAN_DEBUG_RESEND")) std::fprintf(stderr, "DEBUG give up %u expected %u\n", it->first, expected_);
                 lost_.push_back(it->first);
                 givenUp_.insert(it->first);
                 if (givenUp_.size() > 65536) givenUp_.erase(givenUp_.begin());
