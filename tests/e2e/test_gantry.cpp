@@ -103,7 +103,7 @@ TEST(Gantry, FaultsOnTheLineEndWithTheSamePoints) {
     // The disconnect comes about halfway through the scan (an input, not a checked timing).
     char half[32];
     std::snprintf(half, sizeof half, "%.2f", std::max(0.3, 0.45 * cleanSeconds));
-    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40", "--corrupt", "1e-3", "--drop", "0.01", "--duplicate", "0.01",
+    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40", "--corrupt", "1e-3", "--drop", "0.01", "--duplicate", "0.01", "--stall", "0.002",
                                 "--disconnect-after", half});
     ASSERT_TRUE(sim.ready()) << sim.log();
     const auto session = dir / "faulty";

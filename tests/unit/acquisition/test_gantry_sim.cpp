@@ -244,3 +244,40 @@ TEST(GantrySimHub, RequestsOutOfOrderAreRefusedInWords) {
     EXPECT_EQ(f.kind, SensorFailure::Kind::Refused);
     EXPECT_NE(f.message.find("CONFIG before START"), std::string::npos) << f.message;
 }
+
+TEST(GantrySimHub, VersionNegotiationRefusesHostsItCannotServe) {
+    HubRig rig(FaultOptions{});
+    std::vector<DecodeResult> out;
+    FrameDecoder d;
+    rig.line.device = nullptr;
+    auto exchange = [&](const Frame& f) {
+        const auto wire = encodeFrame(f);
+        rig.hub->receive(wire.data(), wire.size(), 0);
+        std::uint8_t buf[4096];
+        out.clear();
+        for (;;) {
+            const auto r = rig.line.read(buf, 0ms);
+            if (!r.ok()) break;
+            d.feed(std::span(buf, r.bytes), [&](DecodeResult&& x) { out.push_back(std::move(x)); });
+        }
+    };
+    // A host that speaks only versions 2..3.
+    exchange(Frame{1, static_cast<std::uint8_t>(MessageType::Hello), 5, HelloRequest{2, 3}.encode()});
+    ASSERT_EQ(out.size(), 1u);
+    const Frame& e = std::get<Frame>(out[0]);
+    ASSERT_TRUE(e.is(MessageType::Error));
+    EXPECT_EQ(e.sequence, 5u);
+    const auto m = std::get<ErrorMessage>(ErrorMessage::decode(e.payload));
+    EXPECT_EQ(m.code, ErrorCode::UnsupportedVersion);
+    EXPECT_EQ(m.detail, (1u << 8) | 1u);
+    // A host speaking 1..4 gets version 1.
+    exchange(Frame{1, static_cast<std::uint8_t>(MessageType::Hello), 6, HelloRequest{1, 4}.encode()});
+    ASSERT_GE(out.size(), 1u);
+    const Frame& h = std::get<Frame>(out[0]);
+    ASSERT_TRUE(h.is(MessageType::Hello, true));
+    EXPECT_EQ(std::get<HelloReply>(HelloReply::decode(h.payload)).version, 1);
+    // A packet of an unknown version is answered in version 1.
+    exchange(Frame{7, static_cast<std::uint8_t>(MessageType::Heartbeat), 7, {}});
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_EQ(std::get<ErrorMessage>(ErrorMessage::decode(std::get<Frame>(out[0]).payload)).code, ErrorCode::UnsupportedVersion);
+}
