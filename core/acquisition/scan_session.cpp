@@ -262,10 +262,7 @@ struct ScanSession::Impl {
         setState(SessionState::Connected, "connected: GRBL " + grbl->version() + ", sensor hub " + sensors->hello().deviceId +
                                               " (" + sensors->hello().firmware + ")");
         // Home: GRBL boots into the homing alarm, and a reconnect may have lost the position.
-        if (auto f = grbl->home(opt.homingTimeout)) {
-            if (f.kind == GrblFailure::Kind::Disconnected) throw LinkLost{f.message};
-            throw Error("motion controller: " + f.message);
-        }
+        home();
         setState(SessionState::Homed, "homed");
         ConfigMessage cfg;
         cfg.pitchUm = plan.pitchUm;
@@ -293,6 +290,29 @@ struct ScanSession::Impl {
             journal->sync();
         }
         setState(SessionState::Calibrated, "factory calibration of heads A-D received");
+    }
+
+    // $H while pumping the sensor link too: homing can take many seconds, and a hub link
+    // left unread that long would count as lost.
+    void home() {
+        grbl->clearAlarm();
+        const auto id = grbl->send("$H");
+        const auto deadline = Clock::now() + opt.homingTimeout;
+        for (;;) {
+            checkStop();
+            pumpBoth(milliseconds(2));
+            if (auto a = grbl->alarm()) throw Error("motion controller: homing: " + grblAlarmText(*a));
+            if (auto r = grbl->waitReply(id, milliseconds(0))) {
+                if (!r->ok) {
+                    if (grbl->failure()) throw LinkLost{grbl->failure().message};
+                    throw Error("motion controller: homing: " + r->message);
+                }
+                break;
+            }
+            if (Clock::now() > deadline)
+                throw Error("motion controller: homing did not finish within " + std::to_string(opt.homingTimeout.count()) + " s");
+        }
+        waitIdle();
     }
 
     void reconnect(const std::string& why) {
