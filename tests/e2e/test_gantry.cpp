@@ -284,3 +284,22 @@ TEST(Gantry, PortsListsOrExplains) {
     EXPECT_EQ(r.exitCode, 0) << r.err;
     EXPECT_FALSE(r.out.empty());
 }
+
+TEST(Gantry, SessionFolderMistakesAreCaughtBeforeTouchingTheGantry) {
+    ScratchDir dir;
+    auto cli = [&](const std::string& args) { return runCommand(LITHOSCAN_CLI, "scan --motion /nonexistent/m --sensors /nonexistent/s " + args, dir.path()); };
+    auto r = cli("--session '" + (dir / "s").string() + "' --region 1,2,3");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("X0,Y0,X1,Y1"), std::string::npos) << r.err;
+    r = cli("--session '" + (dir / "s").string() + "' --pitch 0.3");
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("pitch must be"), std::string::npos) << r.err;
+    r = cli("--session '" + (dir / "none").string() + "' --resume");
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("no session to resume"), std::string::npos) << r.err;
+    std::filesystem::create_directories(dir / "used");
+    { acq::JournalWriter w(dir / "used" / "journal.lsj", true); }
+    r = cli("--session '" + (dir / "used").string() + "'");
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("already holds a scan session: use --resume"), std::string::npos) << r.err;
+}

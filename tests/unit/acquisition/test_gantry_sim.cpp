@@ -10,6 +10,10 @@
 #include "acquisition/grbl_client.h"
 #include "acquisition/sensor_client.h"
 #include "fake_transport.h"
+#include "test_support.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include "gantry-sim/sim_hub.h"
 #include "gantry-sim/sim_motion.h"
 #include "gantry-sim/sim_optics.h"
@@ -280,4 +284,25 @@ TEST(GantrySimHub, VersionNegotiationRefusesHostsItCannotServe) {
     exchange(Frame{7, static_cast<std::uint8_t>(MessageType::Heartbeat), 7, {}});
     ASSERT_EQ(out.size(), 1u);
     EXPECT_EQ(std::get<ErrorMessage>(ErrorMessage::decode(std::get<Frame>(out[0]).payload)).code, ErrorCode::UnsupportedVersion);
+}
+
+TEST(GantrySimHeads, TheTruthFileGivesTheCalibrationStageItsAnswer) {
+    test::ScratchDir dir;
+    const SimHeads heads = makeSimHeads(7);
+    const OpticsOptions o;
+    TruthInfo t{&heads, o.glassThickness, o.refractiveIndex, o.noiseSigma, o.dropout, {0, 0, 3.17, 3.17}, CalibrationSphere{300, 200, 12.5}};
+    writeTruth(dir / "truth.json", t);
+    std::ifstream f(dir / "truth.json");
+    const auto j = nlohmann::json::parse(f);
+    EXPECT_EQ(j["format"], "lithoscan-gantry-truth");
+    ASSERT_EQ(j["heads"].size(), 4u);
+    for (int h = 0; h < 4; ++h) {
+        const auto& head = j["heads"][h];
+        EXPECT_EQ(head["head"], std::string(1, "ABCD"[h]));
+        const auto origin = head["true"]["origin"].get<std::vector<double>>();
+        for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(origin[i], heads.truth[h].origin[i]);
+        EXPECT_FLOAT_EQ(head["reported"]["offset"][0].get<float>(), heads.reported[h].offset[0]);
+    }
+    EXPECT_DOUBLE_EQ(j["calibration_sphere"]["radius"].get<double>(), 12.5);
+    EXPECT_DOUBLE_EQ(j["glass"]["refractive_index"].get<double>(), 1.52);
 }
