@@ -207,7 +207,16 @@ struct ScanSession::Impl {
         return std::move(std::get<std::unique_ptr<Transport>>(r));
     }
 
+    // Adds the sensor link's counters to the session's, once per connection.
+    void foldSensorStats() {
+        if (!sensors) return;
+        stats.streamDuplicates += sensors->stats().duplicates;
+        stats.resendRecovered += sensors->stats().recovered;
+        stats.decodeErrors += sensors->stats().decodeErrors;
+    }
+
     void closeLinks() {
+        foldSensorStats();
         sensors.reset();
         grbl.reset();
         if (motionLink) motionLink->close();
@@ -253,10 +262,7 @@ struct ScanSession::Impl {
         setState(SessionState::Connected, "connected: GRBL " + grbl->version() + ", sensor hub " + sensors->hello().deviceId +
                                               " (" + sensors->hello().firmware + ")");
         // Home: GRBL boots into the homing alarm, and a reconnect may have lost the position.
-        if (auto f = grbl->home(opt.homingTimeout)) {
-            if (f.kind == GrblFailure::Kind::Disconnected) throw LinkLost{f.message};
-            throw Error("motion controller: " + f.message);
-        }
+        home();
         setState(SessionState::Homed, "homed");
         ConfigMessage cfg;
         cfg.pitchUm = plan.pitchUm;
@@ -284,6 +290,29 @@ struct ScanSession::Impl {
             journal->sync();
         }
         setState(SessionState::Calibrated, "factory calibration of heads A-D received");
+    }
+
+    // $H while pumping the sensor link too: homing can take many seconds, and a hub link
+    // left unread that long would count as lost.
+    void home() {
+        grbl->clearAlarm();
+        const auto id = grbl->send("$H");
+        const auto deadline = Clock::now() + opt.homingTimeout;
+        for (;;) {
+            checkStop();
+            pumpBoth(milliseconds(2));
+            if (auto a = grbl->alarm()) throw Error("motion controller: homing: " + grblAlarmText(*a));
+            if (auto r = grbl->waitReply(id, milliseconds(0))) {
+                if (!r->ok) {
+                    if (grbl->failure()) throw LinkLost{grbl->failure().message};
+                    throw Error("motion controller: homing: " + r->message);
+                }
+                break;
+            }
+            if (Clock::now() > deadline)
+                throw Error("motion controller: homing did not finish within " + std::to_string(opt.homingTimeout.count()) + " s");
+        }
+        waitIdle();
     }
 
     void reconnect(const std::string& why) {
@@ -320,7 +349,6 @@ struct ScanSession::Impl {
     // ---- Frames ------------------------------------------------------------------------------
 
     void keep(const ProfileMessage& p) {
-        stats.decodeErrors = sensors ? sensors->stats().decodeErrors : 0;
         const auto it = lineOfY.find(p.encoderYUm);
         if (it == lineOfY.end() || p.encoderXUm % static_cast<std::int32_t>(plan.pitchUm) != 0) {
             ++stats.outsidePlan;
@@ -447,7 +475,6 @@ struct ScanSession::Impl {
         const auto deadline = Clock::now() + std::chrono::seconds(3);
         while (!sensors->settled(mark) && Clock::now() < deadline) pumpBoth(milliseconds(5));
         const auto lost = sensors->takeLost();
-        stats.resendRecovered = sensors->stats().recovered;
         if (!lost.empty()) log(std::to_string(lost.size()) + " profiles could not be recovered by RESEND: the line is rescanned");
     }
 

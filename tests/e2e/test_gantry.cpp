@@ -103,7 +103,7 @@ TEST(Gantry, FaultsOnTheLineEndWithTheSamePoints) {
     // The disconnect comes about halfway through the scan (an input, not a checked timing).
     char half[32];
     std::snprintf(half, sizeof half, "%.2f", std::max(0.3, 0.45 * cleanSeconds));
-    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40", "--corrupt", "1e-3", "--drop", "0.01", "--duplicate", "0.01",
+    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40", "--corrupt", "1e-3", "--drop", "0.01", "--duplicate", "0.01", "--stall", "0.002",
                                 "--disconnect-after", half});
     ASSERT_TRUE(sim.ready()) << sim.log();
     const auto session = dir / "faulty";
@@ -283,4 +283,23 @@ TEST(Gantry, PortsListsOrExplains) {
     const auto r = runCommand(LITHOSCAN_CLI, "ports", dir.path());
     EXPECT_EQ(r.exitCode, 0) << r.err;
     EXPECT_FALSE(r.out.empty());
+}
+
+TEST(Gantry, SessionFolderMistakesAreCaughtBeforeTouchingTheGantry) {
+    ScratchDir dir;
+    auto cli = [&](const std::string& args) { return runCommand(LITHOSCAN_CLI, "scan --motion /nonexistent/m --sensors /nonexistent/s " + args, dir.path()); };
+    auto r = cli("--session '" + (dir / "s").string() + "' --region 1,2,3");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("X0,Y0,X1,Y1"), std::string::npos) << r.err;
+    r = cli("--session '" + (dir / "s").string() + "' --pitch 0.3");
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("pitch must be"), std::string::npos) << r.err;
+    r = cli("--session '" + (dir / "none").string() + "' --resume");
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("no session to resume"), std::string::npos) << r.err;
+    std::filesystem::create_directories(dir / "used");
+    { acq::JournalWriter w(dir / "used" / "journal.lsj", true); }
+    r = cli("--session '" + (dir / "used").string() + "'");
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("already holds a scan session: use --resume"), std::string::npos) << r.err;
 }

@@ -10,6 +10,10 @@
 #include "acquisition/grbl_client.h"
 #include "acquisition/sensor_client.h"
 #include "fake_transport.h"
+#include "test_support.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include "gantry-sim/sim_hub.h"
 #include "gantry-sim/sim_motion.h"
 #include "gantry-sim/sim_optics.h"
@@ -243,4 +247,62 @@ TEST(GantrySimHub, RequestsOutOfOrderAreRefusedInWords) {
     const auto f = c.start();  // START before CONFIG
     EXPECT_EQ(f.kind, SensorFailure::Kind::Refused);
     EXPECT_NE(f.message.find("CONFIG before START"), std::string::npos) << f.message;
+}
+
+TEST(GantrySimHub, VersionNegotiationRefusesHostsItCannotServe) {
+    HubRig rig(FaultOptions{});
+    std::vector<DecodeResult> out;
+    FrameDecoder d;
+    rig.line.device = nullptr;
+    auto exchange = [&](const Frame& f) {
+        const auto wire = encodeFrame(f);
+        rig.hub->receive(wire.data(), wire.size(), 0);
+        std::uint8_t buf[4096];
+        out.clear();
+        for (;;) {
+            const auto r = rig.line.read(buf, 0ms);
+            if (!r.ok()) break;
+            d.feed(std::span(buf, r.bytes), [&](DecodeResult&& x) { out.push_back(std::move(x)); });
+        }
+    };
+    // A host that speaks only versions 2..3.
+    exchange(Frame{1, static_cast<std::uint8_t>(MessageType::Hello), 5, HelloRequest{2, 3}.encode()});
+    ASSERT_EQ(out.size(), 1u);
+    const Frame& e = std::get<Frame>(out[0]);
+    ASSERT_TRUE(e.is(MessageType::Error));
+    EXPECT_EQ(e.sequence, 5u);
+    const auto m = std::get<ErrorMessage>(ErrorMessage::decode(e.payload));
+    EXPECT_EQ(m.code, ErrorCode::UnsupportedVersion);
+    EXPECT_EQ(m.detail, (1u << 8) | 1u);
+    // A host speaking 1..4 gets version 1.
+    exchange(Frame{1, static_cast<std::uint8_t>(MessageType::Hello), 6, HelloRequest{1, 4}.encode()});
+    ASSERT_GE(out.size(), 1u);
+    const Frame& h = std::get<Frame>(out[0]);
+    ASSERT_TRUE(h.is(MessageType::Hello, true));
+    EXPECT_EQ(std::get<HelloReply>(HelloReply::decode(h.payload)).version, 1);
+    // A packet of an unknown version is answered in version 1.
+    exchange(Frame{7, static_cast<std::uint8_t>(MessageType::Heartbeat), 7, {}});
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_EQ(std::get<ErrorMessage>(ErrorMessage::decode(std::get<Frame>(out[0]).payload)).code, ErrorCode::UnsupportedVersion);
+}
+
+TEST(GantrySimHeads, TheTruthFileGivesTheCalibrationStageItsAnswer) {
+    test::ScratchDir dir;
+    const SimHeads heads = makeSimHeads(7);
+    const OpticsOptions o;
+    TruthInfo t{&heads, o.glassThickness, o.refractiveIndex, o.noiseSigma, o.dropout, {0, 0, 3.17, 3.17}, CalibrationSphere{300, 200, 12.5}};
+    writeTruth(dir / "truth.json", t);
+    std::ifstream f(dir / "truth.json");
+    const auto j = nlohmann::json::parse(f);
+    EXPECT_EQ(j["format"], "lithoscan-gantry-truth");
+    ASSERT_EQ(j["heads"].size(), 4u);
+    for (int h = 0; h < 4; ++h) {
+        const auto& head = j["heads"][h];
+        EXPECT_EQ(head["head"], std::string(1, "ABCD"[h]));
+        const auto origin = head["true"]["origin"].get<std::vector<double>>();
+        for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(origin[i], heads.truth[h].origin[i]);
+        EXPECT_FLOAT_EQ(head["reported"]["offset"][0].get<float>(), heads.reported[h].offset[0]);
+    }
+    EXPECT_DOUBLE_EQ(j["calibration_sphere"]["radius"].get<double>(), 12.5);
+    EXPECT_DOUBLE_EQ(j["glass"]["refractive_index"].get<double>(), 1.52);
 }
