@@ -11,7 +11,7 @@
 // The sampler emits points in random order, which no scanner does and which is the worst case
 // for caches; --sorted reorders them along a Morton curve to show what locality is worth.
 //
-//   bench_reconstruction [--quick] [--markdown] [--repeat N] [--no-pcl] [--sorted] [--timeout S]
+//   bench_reconstruction [--quick] [--markdown] [--repeat N] [--no-pcl] [--sorted] [--timeout S] [--only LABELS]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -109,6 +109,7 @@ struct Options {
     bool quick = false, markdown = false, pcl = true, sorted = false;
     int repeat = 3;
     std::chrono::seconds timeout{600};
+    std::vector<std::string> only;  // cloud labels to run (all when empty)
 };
 
 // Z-order of the points: neighbours in space become mostly neighbours in memory, as in a scan
@@ -507,13 +508,14 @@ void printTargets(const std::vector<Row>& rows, const Options& o, bool pclBuilt)
 
 [[noreturn]] void usage(int code) {
     std::fprintf(code ? stderr : stdout,
-                 "usage: bench_reconstruction [--quick] [--markdown] [--repeat N] [--no-pcl] [--sorted] [--timeout S]\n"
+                 "usage: bench_reconstruction [--quick] [--markdown] [--repeat N] [--no-pcl] [--sorted] [--timeout S] [--only LABELS]\n"
                  "  --quick      only the 100k cloud (a smoke run); also LITHOSCAN_BENCH_QUICK=1\n"
                  "  --markdown   print the tables as GitHub markdown for docs/\n"
                  "  --repeat N   Lithoscan runs per cloud, the median is reported (default 3; PCL runs once)\n"
                  "  --no-pcl     skip PCL even when it is built in\n"
                  "  --sorted     feed the points in Morton order instead of the sampler's random order\n"
-                 "  --timeout S  kill a measurement that runs longer than S seconds (default 600)\n");
+                 "  --timeout S  kill a measurement that runs longer than S seconds (default 600)\n"
+                 "  --only L,..  only the clouds with these labels (100k, 300k, 1M, \"paper 126k\", ...)\n");
     std::exit(code);
 }
 
@@ -535,6 +537,15 @@ Options parseOptions(int argc, char** argv) {
         else if (a == "--sorted") o.sorted = true;
         else if (a == "--repeat") o.repeat = static_cast<int>(number(i));
         else if (a == "--timeout") o.timeout = std::chrono::seconds(number(i));
+        else if (a == "--only") {
+            if (i + 1 >= argc) usage(2);
+            std::string list = argv[++i];
+            for (std::size_t b = 0, e; b <= list.size(); b = e + 1) {
+                e = list.find(',', b);
+                if (e == std::string::npos) e = list.size();
+                if (e > b) o.only.push_back(list.substr(b, e - b));
+            }
+        }
         else if (a == "--help" || a == "-h") usage(0);
         else usage(2);
     }
@@ -558,6 +569,7 @@ int main(int argc, char** argv) {
     std::vector<Row> rows;
     for (const CloudCase& c : allCases()) {
         if (o.quick && c.points != 100'000) continue;
+        if (!o.only.empty() && std::find(o.only.begin(), o.only.end(), c.label) == o.only.end()) continue;
         const PreparedCloud p = prepare(c, o);
         Row r{{&c, p.cloud.size(), p.tool.mesh.triangles.size(), p.meanSpacing}, measureLithoscan(p, o), {}};
 #ifdef LITHOSCAN_WITH_PCL
