@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "acquisition/deadline.h"
 #include "base/error.h"
 
 namespace lithoscan::acq {
@@ -12,11 +13,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
-
-milliseconds left(Clock::time_point deadline) {
-    const auto d = std::chrono::duration_cast<milliseconds>(deadline - Clock::now());
-    return d.count() < 0 ? milliseconds(0) : d;
-}
 
 bool parseNumbers(std::string_view s, double* out, int n) {
     for (int i = 0; i < n; ++i) {
@@ -238,7 +234,7 @@ std::optional<GrblReply> GrblClient::waitReply(std::uint64_t id, milliseconds ti
         for (auto it = replies_.rbegin(); it != replies_.rend(); ++it)
             if (it->first == id) return it->second;
         if (Clock::now() >= deadline) return std::nullopt;
-        if (!pump(std::min(left(deadline), milliseconds(50)))) {
+        if (!pump(std::min(timeLeft(deadline), milliseconds(50)))) {
             for (auto it = replies_.rbegin(); it != replies_.rend(); ++it)
                 if (it->first == id) return it->second;
             return GrblReply{false, 0, failure_.message};
@@ -267,7 +263,7 @@ GrblFailure GrblClient::connect() {
         if (prev) prev(l);
     };
     while (!sawBanner_ && Clock::now() < deadline) {
-        if (!pump(std::min(left(deadline), milliseconds(100)))) break;
+        if (!pump(std::min(timeLeft(deadline), milliseconds(100)))) break;
         if (!sawBanner_ && !partial_.empty() && partial_.size() > 200) break;  // a binary talker
     }
     pushed_ = std::move(prev);
@@ -291,7 +287,7 @@ std::optional<GrblStatus> GrblClient::queryStatus(milliseconds timeout) {
     if (!requestStatus()) return std::nullopt;
     const auto deadline = Clock::now() + timeout;
     while (statusCount_ == before && Clock::now() < deadline)
-        if (!pump(std::min(left(deadline), milliseconds(50)))) return std::nullopt;
+        if (!pump(std::min(timeLeft(deadline), milliseconds(50)))) return std::nullopt;
     if (statusCount_ == before) return std::nullopt;
     return status_;
 }
@@ -331,13 +327,13 @@ GrblFailure GrblClient::waitIdle(milliseconds timeout) {
             if (!requestStatus()) return failure_;
             nextPoll = Clock::now() + milliseconds(50);
             while (statusCount_ == before && Clock::now() < deadline)
-                if (!pump(std::min(left(deadline), milliseconds(50)))) return failure_;
+                if (!pump(std::min(timeLeft(deadline), milliseconds(50)))) return failure_;
             if (status_ && statusCount_ != before) {
                 if (status_->state == GrblState::Idle) return {};
                 if (status_->state == GrblState::Alarm)
                     return {GrblFailure::Kind::Alarm, grblAlarmText(alarm_.value_or(0))};
             }
-        } else if (!pump(std::min(left(deadline), milliseconds(20)))) {
+        } else if (!pump(std::min(timeLeft(deadline), milliseconds(20)))) {
             return failure_;
         }
         if (Clock::now() >= deadline)

@@ -4,16 +4,13 @@
 #include <cctype>
 #include <utility>
 
+#include "acquisition/deadline.h"
+
 namespace lithoscan::acq {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
-
-milliseconds left(Clock::time_point deadline) {
-    const auto d = std::chrono::duration_cast<milliseconds>(deadline - Clock::now());
-    return d.count() < 0 ? milliseconds(0) : d;
-}
 
 // Looks like lines of text (a GRBL controller, a console): mostly printable with newlines.
 bool looksLikeText(const std::vector<std::uint8_t>& b) {
@@ -64,7 +61,7 @@ std::optional<Frame> SensorClient::request(MessageType type, std::vector<std::ui
     if (!send(type, seq, std::move(payload))) return std::nullopt;
     const auto deadline = Clock::now() + timeout;
     while (!reply_ && Clock::now() < deadline)
-        if (!pump(std::min(left(deadline), milliseconds(50)))) break;
+        if (!pump(std::min(timeLeft(deadline), milliseconds(50)))) break;
     awaitedType_ = 0;
     return std::exchange(reply_, std::nullopt);
 }

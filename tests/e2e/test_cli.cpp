@@ -7,28 +7,13 @@
 
 #include "e2e/run_command.h"
 #include "io/mesh_io.h"
+#include "e2e/cli_fixtures.h"
 #include "test_support.h"
 
 using namespace lithoscan;
+using lithoscan::test::cli;
+using lithoscan::test::openCube;
 using lithoscan::test::runCommand;
-
-namespace {
-
-test::CommandResult cli(const std::string& args, const test::ScratchDir& dir) {
-    return runCommand(LITHOSCAN_CLI, args, dir.path());
-}
-
-// A unit cube with one face (two triangles) missing: one hole of four edges.
-IndexedMesh openCube() {
-    IndexedMesh m;
-    for (int i = 0; i < 8; ++i) m.vertices.addPoint({float(i & 1), float((i >> 1) & 1), float((i >> 2) & 1)});
-    m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                   {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}};  // the +x face (1,3,5,7) is open
-    m.faceLabels = {1, 1, 2, 2, 3, 3, 4, 4, 5, 5};
-    return m;
-}
-
-}  // namespace
 
 TEST(Cli, NoCommandIsAUsageError) {
     test::ScratchDir dir;
