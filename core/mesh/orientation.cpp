@@ -6,6 +6,8 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 
 namespace lithoscan {
@@ -196,27 +198,53 @@ void orientOutward(std::span<const Eigen::Vector3f> positions, std::vector<Trian
         if (partIndex[r] < 0) partIndex[r] = static_cast<std::int64_t>(parts++);
         part[f] = static_cast<std::uint32_t>(partIndex[r]);
     }
-    std::vector<Eigen::Vector3d> centroid(parts, Eigen::Vector3d::Zero());
-    std::vector<double> area(parts, 0.0), score(parts, 0.0);
+    // Each part's score in one pass of sums over its faces (a: area, n: area normal, c: centre):
+    //   signed volume about the centroid = sum n.c - (sum a c / sum a) . sum n,
+    //   or with reference normals       = sum n.(r0 + r1 + r2).
+    // Summed in parallel, in a fixed tree of blocks: the same sums on any number of threads.
+    struct Sums {
+        double area = 0, nc = 0, nr = 0;
+        Eigen::Vector3d ac = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::Zero();
+    };
+    using PartSums = std::vector<Sums>;
     // Explicit return type: an Eigen expression of the temporary position would dangle.
     auto corner = [&](const Triangle& t, int k) -> Eigen::Vector3d { return positions[t[k]].cast<double>(); };
-    for (std::size_t f = 0; f < faces.size(); ++f) {
-        const Triangle& t = faces[f];
-        const double a = 0.5 * (corner(t, 1) - corner(t, 0)).cross(corner(t, 2) - corner(t, 0)).norm();
-        centroid[part[f]] += a * (corner(t, 0) + corner(t, 1) + corner(t, 2)) / 3.0;
-        area[part[f]] += a;
-    }
-    for (std::size_t p = 0; p < parts; ++p)
-        if (area[p] > 0) centroid[p] /= area[p];
-    for (std::size_t f = 0; f < faces.size(); ++f) {
-        const Triangle& t = faces[f];
-        const Eigen::Vector3d areaNormal = 0.5 * (corner(t, 1) - corner(t, 0)).cross(corner(t, 2) - corner(t, 0));
-        if (!ref.empty()) {
-            score[part[f]] += areaNormal.dot((ref[t[0]] + ref[t[1]] + ref[t[2]]).cast<double>());
-        } else {
-            const Eigen::Vector3d c = (corner(t, 0) + corner(t, 1) + corner(t, 2)) / 3.0;
-            score[part[f]] += areaNormal.dot(c - centroid[part[f]]);
-        }
+    // Each block of faces carries sums for every part: with many parts (a cloud that fell
+    // apart into islands) one block, the whole range, does.
+    const std::size_t grain = parts <= 64 ? 32768 : std::max<std::size_t>(faces.size(), 1);
+    const PartSums sums = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<std::size_t>(0, faces.size(), grain), PartSums(parts),
+        [&](const tbb::blocked_range<std::size_t>& r, PartSums acc) {
+            for (std::size_t f = r.begin(); f != r.end(); ++f) {
+                const Triangle& t = faces[f];
+                const Eigen::Vector3d p0 = corner(t, 0), p1 = corner(t, 1), p2 = corner(t, 2);
+                const Eigen::Vector3d n = 0.5 * (p1 - p0).cross(p2 - p0);
+                const Eigen::Vector3d c = (p0 + p1 + p2) / 3.0;
+                Sums& s = acc[part[f]];
+                const double a = n.norm();
+                s.area += a;
+                s.ac += a * c;
+                s.n += n;
+                s.nc += n.dot(c);
+                if (!ref.empty()) s.nr += n.dot((ref[t[0]] + ref[t[1]] + ref[t[2]]).cast<double>());
+            }
+            return acc;
+        },
+        [](PartSums x, const PartSums& y) {
+            for (std::size_t p = 0; p < x.size(); ++p) {
+                x[p].area += y[p].area;
+                x[p].ac += y[p].ac;
+                x[p].n += y[p].n;
+                x[p].nc += y[p].nc;
+                x[p].nr += y[p].nr;
+            }
+            return x;
+        });
+    std::vector<double> score(parts, 0.0);
+    for (std::size_t p = 0; p < parts; ++p) {
+        const Sums& s = sums[p];
+        if (!ref.empty()) score[p] = s.nr;
+        else score[p] = s.nc - (s.area > 0 ? (s.ac / s.area).dot(s.n) : 0.0);
     }
     for (std::size_t f = 0; f < faces.size(); ++f)
         if (score[part[f]] < 0) std::swap(faces[f][1], faces[f][2]);
