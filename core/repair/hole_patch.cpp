@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <unordered_map>
 
@@ -68,6 +69,47 @@ std::vector<Eigen::Vector3f> faceNormals(const Local& local) {
     for (auto& x : n)
         if (x.squaredNorm() > 0) x.normalize();
     return n;
+}
+
+// The frames of a loop's vertices: the mean of the surface's normal at the vertex and the
+// normal of the patch-to-be beside it (the plane through the border's tangent and the way
+// into the hole, towards the new points nearby). Where the border runs along a sharp crease
+// (a hole that reaches the margin of a thin blade) the surface left at a border vertex is the
+// other face only, whose normal turns far from the patch: sectors measured about it would
+// make the patch's triangles there overlap the other face's, and the rings would leave the
+// strip along the crease open. The mean sees both sides unfolded; on a smooth border the two
+// normals agree and the frame is the surface's.
+void borderFrames(const Local& local, const std::vector<std::uint32_t>& loop, std::span<const Eigen::Vector3f> newPoints,
+                  float l, const FittedPlane& plane, std::vector<Eigen::Vector3f>& frames) {
+    const std::size_t m = loop.size();
+    std::vector<Eigen::Vector3f> pos(m);
+    for (std::size_t i = 0; i < m; ++i) pos[i] = local.pts[loop[i]];
+    std::unique_ptr<KnnIndex> near;
+    if (!newPoints.empty()) near = std::make_unique<KnnIndex>(newPoints);
+    std::vector<Neighbor> found;
+    for (std::size_t i = 0; i < m; ++i) {
+        const Eigen::Vector3f p = pos[i];
+        const Eigen::Vector3f t = (pos[(i + 1) % m] - pos[(i + m - 1) % m]).normalized();
+        Eigen::Vector3f inward = plane.centre - p;
+        if (near) {
+            near->radius(p, 2.5f * l, found);
+            if (!found.empty()) {
+                Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+                for (const Neighbor& nb : found) mean += newPoints[nb.index];
+                inward = mean / static_cast<float>(found.size()) - p;
+            }
+        }
+        inward -= inward.dot(t) * t;
+        Eigen::Vector3f side = t.cross(inward);  // the patch's normal, oriented like the surroundings
+        Eigen::Vector3f& f = frames[loop[i]];
+        if (side.squaredNorm() == 0) {
+            if (f.squaredNorm() == 0) f = plane.normal;
+            continue;
+        }
+        side.normalize();
+        const Eigen::Vector3f sum = f + side;
+        f = sum.squaredNorm() > 1e-6f ? sum.normalized() : side;
+    }
 }
 
 // Pass 1 of the assembly: the existing faces, each proposed by all three of its vertices.
@@ -185,8 +227,8 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
             c.meanEdgeLength = static_cast<float>(per / static_cast<double>(pos.size()));
         }
         const float l = c.meanEdgeLength;
+        borderFrames(local, loop, c.newPoints, l, plane, frames);
         for (std::uint32_t v : loop) {
-            if (frames[v].squaredNorm() == 0) frames[v] = plane.normal;
             if (inPatch[v]) continue;
             inPatch[v] = 1;
             patchPoints.push_back(v);
