@@ -13,7 +13,7 @@ HoleFillingReport fillHoles(IndexedMesh& mesh, const HoleFillingOptions& options
     const auto start = std::chrono::steady_clock::now();
     HoleFillingReport report;
     progress.report(0.0, "finding holes");
-    const VertexFaces around = vertexFaces(mesh);
+    const VertexFaces around = borderVertexFaces(mesh);
     const std::vector<Hole> holes = findHoles(mesh, around);
     report.holesFound = holes.size();
     std::vector<std::size_t> chosen;

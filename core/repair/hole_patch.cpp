@@ -144,9 +144,16 @@ void addExistingFaces(TriangleAssembly& assembly, const Local& local, std::span<
 // The faces of the assembly that are new, turned to agree with the existing faces they join,
 // and without any that would give an edge a third face or run a half-edge twice.
 std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
-    std::unordered_map<std::uint64_t, std::uint32_t> existing;
-    existing.reserve(local.faces.size() * 2);
-    for (std::uint32_t f = 0; f < local.faces.size(); ++f) existing.emplace(tripleKey(local.faces[f]), f);
+    // Sorted keys and binary searches: these sets are small, and hashing them cost more than
+    // the triangulation.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> existing(local.faces.size());
+    for (std::uint32_t f = 0; f < local.faces.size(); ++f) existing[f] = {tripleKey(local.faces[f]), f};
+    std::sort(existing.begin(), existing.end());
+    auto existingFace = [&](const Triangle& t) -> std::int64_t {
+        const std::uint64_t k = tripleKey(t);
+        const auto it = std::lower_bound(existing.begin(), existing.end(), std::pair<std::uint64_t, std::uint32_t>{k, 0});
+        return it != existing.end() && it->first == k ? std::int64_t(it->second) : -1;
+    };
     // Components of the assembly's faces across edges of two faces.
     std::vector<std::uint32_t> parent(all.size());
     std::iota(parent.begin(), parent.end(), 0u);
@@ -154,45 +161,59 @@ std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
         while (parent[x] != x) x = parent[x] = parent[parent[x]];
         return x;
     };
-    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> edges;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;
+    edges.reserve(3 * all.size());
     for (std::uint32_t f = 0; f < all.size(); ++f)
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t a = all[f][k], b = all[f][(k + 1) % 3];
-            edges[edgeKey(std::min(a, b), std::max(a, b))].push_back(f);
+            edges.emplace_back(edgeKey(std::min(a, b), std::max(a, b)), f);
         }
-    for (const auto& [key, fs] : edges)
-        if (fs.size() == 2) parent[find(fs[0])] = find(fs[1]);
-    std::unordered_map<std::uint32_t, long> vote;  // per component: agreeing minus disagreeing old faces
+    std::sort(edges.begin(), edges.end());
+    for (std::size_t i = 0; i < edges.size();) {
+        std::size_t j = i + 1;
+        while (j < edges.size() && edges[j].first == edges[i].first) ++j;
+        if (j - i == 2) parent[find(edges[i].second)] = find(edges[i + 1].second);
+        i = j;
+    }
+    std::vector<long> vote(all.size(), 0);  // per component root: agreeing minus disagreeing old faces
+    std::vector<std::int64_t> old(all.size());
     for (std::uint32_t f = 0; f < all.size(); ++f) {
-        const auto it = existing.find(tripleKey(all[f]));
-        if (it == existing.end()) continue;
-        vote[find(f)] += sameTurn(all[f], local.faces[it->second]) ? 1 : -1;
+        old[f] = existingFace(all[f]);
+        if (old[f] >= 0) vote[find(f)] += sameTurn(all[f], local.faces[static_cast<std::size_t>(old[f])]) ? 1 : -1;
     }
     std::vector<Triangle> fresh;
     for (std::uint32_t f = 0; f < all.size(); ++f) {
-        if (existing.count(tripleKey(all[f]))) continue;
+        if (old[f] >= 0) continue;
         Triangle t = all[f];
         if (!local.fillable[t[0]] || !local.fillable[t[1]] || !local.fillable[t[2]]) continue;
-        const auto v = vote.find(find(f));
-        if (v == vote.end() || v->second == 0) continue;  // joins no existing face: an island
-        if (v->second < 0) std::swap(t[1], t[2]);
+        const long v = vote[find(f)];
+        if (v == 0) continue;  // joins no existing face: an island
+        if (v < 0) std::swap(t[1], t[2]);
         fresh.push_back(t);
     }
     // Half-edges and edges over the old faces and the new: drop new faces on a fault.
-    std::unordered_map<std::uint64_t, int> directed, undirected;
-    auto count = [&](const Triangle& t, int d) {
+    std::vector<std::uint64_t> directed, undirected;
+    directed.reserve(3 * (local.faces.size() + fresh.size()));
+    undirected.reserve(directed.capacity());
+    auto count = [&](const Triangle& t) {
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-            directed[edgeKey(a, b)] += d;
-            undirected[edgeKey(std::min(a, b), std::max(a, b))] += d;
+            directed.push_back(edgeKey(a, b));
+            undirected.push_back(edgeKey(std::min(a, b), std::max(a, b)));
         }
     };
-    for (const Triangle& t : local.faces) count(t, 1);
-    for (const Triangle& t : fresh) count(t, 1);
+    for (const Triangle& t : local.faces) count(t);
+    for (const Triangle& t : fresh) count(t);
+    std::sort(directed.begin(), directed.end());
+    std::sort(undirected.begin(), undirected.end());
+    auto times = [](const std::vector<std::uint64_t>& keys, std::uint64_t k) {
+        const auto [lo, hi] = std::equal_range(keys.begin(), keys.end(), k);
+        return hi - lo;
+    };
     auto faulty = [&](const Triangle& t) {
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-            if (a == b || directed[edgeKey(a, b)] > 1 || undirected[edgeKey(std::min(a, b), std::max(a, b))] > 2)
+            if (a == b || times(directed, edgeKey(a, b)) > 1 || times(undirected, edgeKey(std::min(a, b), std::max(a, b))) > 2)
                 return true;
         }
         return false;
@@ -313,7 +334,14 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
 
     bool progressed = true;
     for (int round = 0; round < o.maxRounds && progressed; ++round) {
-        const auto loops = innerLoops(local);
+        // The first round's loop is the hole's own.
+        std::vector<std::vector<std::uint32_t>> loops;
+        if (round == 0) {
+            loops.emplace_back();
+            for (std::uint32_t v : hole.loop) loops[0].push_back(toLocal.at(v));
+        } else {
+            loops = innerLoops(local);
+        }
         if (loops.empty()) break;
         ++out.rounds;
         progressed = fillRound(local, loops, o, false) > 0;
