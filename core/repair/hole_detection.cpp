@@ -57,45 +57,37 @@ VertexFaces borderVertexFaces(const IndexedMesh& mesh) {
             s[t[2]] += h0 - h1;
         }
     });
-    // Levels: 1 a vertex on a border, 2 a vertex sharing a face with one.
-    std::vector<std::uint8_t> level(nv, 0);
+    std::vector<std::uint8_t> border(nv, 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 16384), [&](const auto& r) {
         for (std::size_t v = r.begin(); v != r.end(); ++v) {
             std::uint64_t total = 0;
             for (const auto& s : sums) total += s[v];
-            level[v] = total != 0 ? 1 : 0;
+            border[v] = total != 0 ? 1 : 0;
         }
     });
     sums.clear();
-    // Faces whose vertices pass `test`, in ascending order (blocks found in parallel, joined in order).
-    auto facesWhere = [&](auto&& test) {
-        std::vector<std::vector<std::uint32_t>> parts(blocks);
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
-            for (std::size_t b = r.begin(); b != r.end(); ++b)
-                for (std::size_t f = b * block, end = std::min(nf, (b + 1) * block); f < end; ++f) {
-                    const Triangle& t = mesh.triangles[f];
-                    if (test(level[t[0]]) || test(level[t[1]]) || test(level[t[2]])) parts[b].push_back(static_cast<std::uint32_t>(f));
-                }
-        });
-        std::vector<std::uint32_t> out;
-        for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
-        return out;
-    };
-    for (std::uint32_t f : facesWhere([](std::uint8_t l) { return l == 1; }))
-        for (std::uint32_t v : mesh.triangles[f])
-            if (level[v] == 0) level[v] = 2;
-    const std::vector<std::uint32_t> near = facesWhere([](std::uint8_t l) { return l != 0; });
+    // The faces at those vertices, in ascending order (blocks found in parallel, joined in order).
+    std::vector<std::vector<std::uint32_t>> parts(blocks);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b)
+            for (std::size_t f = b * block, end = std::min(nf, (b + 1) * block); f < end; ++f) {
+                const Triangle& t = mesh.triangles[f];
+                if (border[t[0]] | border[t[1]] | border[t[2]]) parts[b].push_back(static_cast<std::uint32_t>(f));
+            }
+    });
+    std::vector<std::uint32_t> near;
+    for (const auto& p : parts) near.insert(near.end(), p.begin(), p.end());
     VertexFaces vf;
     vf.start.assign(nv + 1, 0);
     for (std::uint32_t f : near)
         for (std::uint32_t v : mesh.triangles[f])
-            if (level[v]) ++vf.start[v + 1];
+            if (border[v]) ++vf.start[v + 1];
     for (std::size_t v = 0; v < nv; ++v) vf.start[v + 1] += vf.start[v];
     vf.face.resize(vf.start[nv]);
     std::vector<std::uint32_t> fill(vf.start.begin(), vf.start.end() - 1);
     for (std::uint32_t f : near)
         for (std::uint32_t v : mesh.triangles[f])
-            if (level[v]) vf.face[fill[v]++] = f;
+            if (border[v]) vf.face[fill[v]++] = f;
     return vf;
 }
 

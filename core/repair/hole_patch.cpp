@@ -112,35 +112,6 @@ void borderFrames(const Local& local, const std::vector<std::uint32_t>& loop, st
     }
 }
 
-// Pass 1 of the assembly: the existing faces, each proposed by all three of its vertices.
-void addExistingFaces(TriangleAssembly& assembly, const Local& local, std::span<const float> maxEdge) {
-    std::vector<std::uint32_t> passIndex(local.pts.size(), kNone), toLocal;
-    std::vector<std::vector<std::uint32_t>> fans;
-    for (const Triangle& t : local.faces)
-        for (std::uint32_t v : t)
-            if (passIndex[v] == kNone) {
-                passIndex[v] = static_cast<std::uint32_t>(toLocal.size());
-                toLocal.push_back(v);
-                fans.emplace_back();
-            }
-    for (const Triangle& t : local.faces)
-        for (int k = 0; k < 3; ++k) {
-            auto& fan = fans[passIndex[t[k]]];
-            fan.push_back(passIndex[t[(k + 1) % 3]]);
-            fan.push_back(passIndex[t[(k + 2) % 3]]);
-        }
-    LocalRings rings;
-    rings.offset.push_back(0);
-    for (const auto& fan : fans) {
-        for (std::size_t j = 0; j < fan.size(); ++j) {
-            rings.neighbor.push_back(fan[j]);
-            rings.sectorOpen.push_back(j % 2 == 1 ? 1 : 0);  // (v, x, y) proposed, (v, y, next) not
-        }
-        rings.offset.push_back(static_cast<std::uint32_t>(rings.neighbor.size()));
-    }
-    assembly.addPass(rings, toLocal, maxEdge);
-}
-
 // The faces of the assembly that are new, turned to agree with the existing faces they join,
 // and without any that would give an edge a third face or run a half-edge twice.
 std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
@@ -279,7 +250,7 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
     for (std::size_t i = 0; i < patchPoints.size(); ++i) maxEdge[patchPoints[i]] = 3.f * spacing[i];
 
     TriangleAssembly assembly(local.pts, frames);
-    addExistingFaces(assembly, local, maxEdge);
+    assembly.addFixedFaces(local.faces);
     if (!closeOnly && patchPoints.size() >= 4) {
         std::vector<Eigen::Vector3f> pts, normals;
         for (std::uint32_t v : patchPoints) {
@@ -313,19 +284,15 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
         return it->second;
     };
     for (std::uint32_t v : hole.loop) localOf(v, true);
-    // Two rings of faces around the border: the context the patch must fit against, and the
-    // fixed surroundings of fairing.
-    std::vector<std::uint32_t> ring1, ring2;
+    // The ring of faces about the border: the context the patch must fit against, and with the
+    // patch all that smoothing and fairing read (the neighbours of a new point are new points
+    // or border vertices, whose neighbours are the ring's).
+    std::vector<std::uint32_t> ring;
     for (std::uint32_t v : hole.loop)
-        for (std::uint32_t f : around.of(v)) ring1.push_back(f);
-    std::sort(ring1.begin(), ring1.end());
-    ring1.erase(std::unique(ring1.begin(), ring1.end()), ring1.end());
-    for (std::uint32_t f : ring1)
-        for (std::uint32_t v : mesh.triangles[f])
-            for (std::uint32_t g : around.of(v)) ring2.push_back(g);
-    std::sort(ring2.begin(), ring2.end());
-    ring2.erase(std::unique(ring2.begin(), ring2.end()), ring2.end());
-    for (std::uint32_t f : ring2) {
+        for (std::uint32_t f : around.of(v)) ring.push_back(f);
+    std::sort(ring.begin(), ring.end());
+    ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+    for (std::uint32_t f : ring) {
         const Triangle& t = mesh.triangles[f];
         local.faces.push_back({localOf(t[0], false), localOf(t[1], false), localOf(t[2], false)});
     }

@@ -4,10 +4,10 @@
 // triangle_assembly.h), "repeatedly until all holes on the surface are filled", and the new
 // points are smoothed with the border fixed (smoothing.h).
 //
-// How the reconstruction is put to work on a hole: the faces around the hole (two rings of
-// them) go into the assembly first, as triangles proposed by all three of their vertices, so
-// the patch's triangles must fit against them exactly as reconstruction's triangles fit
-// against each other (each edge at most two faces, no overlapping sectors about a vertex).
+// How the reconstruction is put to work on a hole: the faces around the hole (the ring of
+// faces at its border vertices) go into the assembly first as fixed faces, so the patch's
+// triangles must fit against them exactly as reconstruction's triangles fit against each other
+// (each edge at most two faces, no overlapping sectors about a vertex).
 // Then the rings of the border and new points propose the patch. The frames are the
 // surface's own normals: area-weighted face normals at the border, and for a new point those
 // of the nearest border vertices, so a border that is not planar (a hole over a ridge or next
