@@ -10,6 +10,7 @@
 #include "geometry/knn_index.h"
 #include "reconstruction/local_delaunay.h"
 #include "reconstruction/triangle_assembly.h"
+#include "repair/hole_crease.h"
 #include "repair/smoothing.h"
 
 namespace lithoscan {
@@ -299,16 +300,38 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     if (local.pts.size() >= (1u << 21)) throw InvalidArgument("hole filling: a hole with more than two million points");
     local.collar = local.faces.size();
 
+    // The first round's loop is the hole's own; across a sharp edge, the part of it on one
+    // face closed by the crease carried across (hole_crease.h): the part on the other face is
+    // then the next round's loop.
+    std::vector<std::uint32_t> first;
+    for (std::uint32_t v : hole.loop) first.push_back(toLocal.at(v));
+    std::vector<std::uint8_t> crease;
+    if (o.keepCreases) {
+        const std::vector<Eigen::Vector3f> normal = faceNormals(local);
+        std::vector<Eigen::Vector3f> pos, nrm;
+        for (std::uint32_t v : first) pos.push_back(local.pts[v]), nrm.push_back(normal[v]);
+        const CreaseSplit split = findCrease(pos, nrm, static_cast<float>(hole.meanEdgeLength));
+        if (split.found) {
+            const std::size_t m = first.size();
+            std::vector<std::uint32_t> side;  // from `to` over one face to `from`, then the crease back
+            for (std::size_t i = split.to;; i = (i + 1) % m) {
+                side.push_back(first[i]);
+                if (i == split.from) break;
+            }
+            crease.assign(local.pts.size(), 0);
+            for (const Eigen::Vector3f& p : split.points) {
+                side.push_back(local.add(p, kNone, true));
+                crease.push_back(1);
+            }
+            first = std::move(side);
+            ++out.creases;
+        }
+    }
     bool progressed = true;
     for (int round = 0; round < o.maxRounds && progressed; ++round) {
-        // The first round's loop is the hole's own.
         std::vector<std::vector<std::uint32_t>> loops;
-        if (round == 0) {
-            loops.emplace_back();
-            for (std::uint32_t v : hole.loop) loops[0].push_back(toLocal.at(v));
-        } else {
-            loops = innerLoops(local);
-        }
+        if (round == 0) loops.push_back(first);
+        else loops = innerLoops(local);
         if (loops.empty()) break;
         ++out.rounds;
         progressed = fillRound(local, loops, o, false) > 0;
@@ -317,7 +340,8 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     out.leftOpen = innerLoops(local).size();
 
     std::vector<std::uint8_t> free(local.pts.size(), 0);
-    for (std::size_t v = 0; v < local.pts.size(); ++v) free[v] = local.global[v] == kNone ? 1 : 0;
+    for (std::size_t v = 0; v < local.pts.size(); ++v)
+        free[v] = local.global[v] == kNone && (v >= crease.size() || !crease[v]) ? 1 : 0;
     laplacianSmooth(local.pts, local.faces, free, o.smoothingIterations);
     if (o.fair) fairBiLaplacian(local.pts, local.faces, free);
 

@@ -39,6 +39,7 @@ struct HolePatchOptions {
     std::size_t finalCloseUpTo = 400;  // after the rounds: minimum-area closing of gaps up to this
     int smoothingIterations = 3;     // Laplacian steps on the new points, border fixed (paper)
     bool fair = false;               // bi-Laplacian fairing against the surroundings (beyond the paper)
+    bool keepCreases = true;         // carry a sharp edge across the hole (hole_crease.h)
 };
 
 // Faces refer to mesh vertices by their index, and to new points as kNewVertex | i.
@@ -49,6 +50,7 @@ struct HolePatch {
     std::vector<Triangle> faces;  // oriented like the surroundings
     std::size_t rounds = 0;       // rounds of coupling and triangulation
     std::size_t leftOpen = 0;     // border loops still open inside the patch
+    std::size_t creases = 0;      // sharp edges carried across the hole
     bool closed() const noexcept { return leftOpen == 0; }
 };
 

@@ -215,6 +215,59 @@ TEST(FillHoles, ReachingTheScannedMargin) {
     }
 }
 
+TEST(FillHoles, AcrossTheSharpEdge) {
+    // A ball of 1.5 mm cut out of the sharpest working edge of a thin blade, both faces and the
+    // crease between them: the border is one arc on each face. Coupled across, the patch was a
+    // flat cap over the edge that the rings could not close (17 intersecting pairs and 87
+    // faces facing inward on the knife); with the crease carried across (hole_crease.h) each
+    // face is patched on its own and the edge stays sharp. Ground-truth meshes at the
+    // benchmark's resolution.
+    for (const auto& [type, length] : {std::pair{synth::ToolType::Arrowhead, 45.0}, std::pair{synth::ToolType::Knife, 118.0}}) {
+        synth::ToolOptions to;
+        to.type = type;
+        to.length = length;
+        to.targetEdge = 0.22;
+        to.maxFaces = 100000000;
+        const synth::StoneTool tool = synth::makeStoneTool(to);
+        const Eigen::Vector3f c = sharpestEdge(tool).position;
+        IndexedMesh mesh = tool.mesh.clone();
+        ASSERT_GT(cutFaces(mesh, ball(c, 1.5f)), 100u);
+        for (bool fair : {false, true}) {
+            HoleFillingOptions o;
+            o.fair = fair;
+            // A patch face beside the carried crease may lie nearer the other face than its own
+            // within the curve's error: faces are held against both sides within 0.02 mm.
+            const Outcome r = fillAndCheck(tool.mesh, tool.mesh, mesh.clone(), 1, o, 0.02f);
+            EXPECT_LE(r.patch.maxDistance, 0.05) << (fair ? "faired" : "smoothed") << " length " << length;
+        }
+    }
+}
+
+TEST(FillHoles, AHoleWithAnIslandIsLeftOpenAndCounted) {
+    // A ring cut out of the top face leaves a disc of faces inside it: two border loops, one
+    // inside the other. Each filled on its own, the hole's patch would cover the disc and the
+    // disc's border would get a second patch over the first. Both stay open and are counted;
+    // a hole elsewhere is filled as usual.
+    const ScannedTool& tool = handaxe();
+    IndexedMesh mesh = tool.mesh.clone();
+    const Eigen::Vector3f c = nearestVertex(mesh, Eigen::Vector3f(-8, 0, 20));
+    const Eigen::Vector3f d = nearestVertex(mesh, Eigen::Vector3f(10, 0, 20));
+    cutFaces(mesh, [&](const IndexedMesh& m, std::size_t f) {
+        const float r = (centroid(m, f) - c).norm();
+        return (r > 1.2f && r < 3.f && normalOf(m, f).z() > 0.3f) || (centroid(m, f) - d).norm() < 1.5f;
+    });
+    ASSERT_EQ(findHoles(mesh).size(), 3u);
+    const std::size_t faces = mesh.triangles.size();
+    const HoleFillingReport r = fillHoles(mesh);
+    EXPECT_EQ(r.holesFound, 3u);
+    EXPECT_EQ(r.nestedLoops, 2u);
+    EXPECT_EQ(r.holesFilled, 1u);
+    EXPECT_EQ(r.holesLeftOpen, 0u);
+    EXPECT_EQ(findHoles(mesh).size(), 2u);  // the ring's two borders
+    EXPECT_EQ(findSelfIntersections(mesh, filledFaces(mesh)).pairs, 0u);
+    EXPECT_EQ(mesh.triangles.size(), faces + r.newTriangles);
+}
+
 TEST(FillHoles, LongThinHole) {
     // A scratch-like strip 16 mm long and 1.2 mm wide across the top face.
     const ScannedTool& tool = handaxe();
