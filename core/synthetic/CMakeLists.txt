@@ -11,6 +11,7 @@ add_library(lithoscan_synthetic
   footprint.cpp
   board_scene.cpp
   scene_json.cpp
+  head_sampler.cpp
 )
 target_link_libraries(lithoscan_synthetic
   PUBLIC lithoscan_mesh
