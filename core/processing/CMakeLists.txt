@@ -8,6 +8,7 @@ add_library(lithoscan_processing
   board_points.cpp
   sphere_fit.cpp
   head_calibration.cpp
+  pipeline.cpp
 )
 target_link_libraries(lithoscan_processing
   PUBLIC lithoscan_repair lithoscan_reconstruction lithoscan_acquisition lithoscan_geometry
