@@ -20,5 +20,7 @@ void addReconstructCommand(CLI::App& root);
 void addFillHolesCommand(CLI::App& root);
 void addPortsCommand(CLI::App& root);
 void addScanCommand(CLI::App& root);
+void addCalibrateCommand(CLI::App& root);
+void addProcessCommand(CLI::App& root);
 
 }  // namespace lithoscan::cli

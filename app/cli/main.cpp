@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
     cli::addDemoCommand(app);
     cli::addPortsCommand(app);
     cli::addScanCommand(app);
+    cli::addCalibrateCommand(app);
+    cli::addProcessCommand(app);
 
     // `help` and `help COMMAND` print the same text as --help.
     std::vector<std::string> helpTopic;

@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
     app.name("lithoscan-gantry-sim");
     int artifacts = 5;
     std::uint64_t seed = 1, calibSeed = 7;
-    std::string sceneFile, motionLink, sensorsLink, truthFile, sphereAt;
+    std::string sceneFile, motionLink, sensorsLink, truthFile;
+    std::vector<std::string> sphereAt;
     double speed = 1.0, disconnectAfter = -1, alarmAfter = -1;
     sim::FaultOptions faults;
     sim::OpticsOptions optics;
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
     app.add_option("--artifacts", artifacts, "Stone tools on the synthetic board")->check(CLI::Range(0, 400));
     app.add_option("--seed", seed, "Seed of the synthetic board");
     app.add_option("--scene", sceneFile, "Scan this board scene file instead (lithoscan-board-scene JSON)");
-    app.add_option("--calibration-sphere", sphereAt, "Place a 25 mm calibration sphere at X,Y (mm)");
+    app.add_option("--calibration-sphere", sphereAt, "Place a 25 mm calibration sphere at X,Y (on the glass) or X,Y,Z (centre height, on a stand-off that is not simulated); repeat for more");
     app.add_option("--motion-link", motionLink, "Make a symlink to the motion pty here");
     app.add_option("--sensors-link", sensorsLink, "Make a symlink to the sensor-hub pty here");
     app.add_option("--speed", speed, "Simulated time runs this many times faster than the clock")->check(CLI::PositiveNumber);
@@ -78,11 +79,14 @@ int main(int argc, char** argv) {
         }
         IndexedMesh mesh = scene.artifacts.empty() ? IndexedMesh{} : synth::makeBoardMesh(scene).mesh;
         std::optional<sim::CalibrationSphere> sphere;
-        if (!sphereAt.empty()) {
+        std::vector<sim::CalibrationSphere> spheres;
+        for (const auto& at : sphereAt) {
             sim::CalibrationSphere s;
-            if (std::sscanf(sphereAt.c_str(), "%lf,%lf", &s.x, &s.y) != 2) throw InvalidArgument("--calibration-sphere wants X,Y");
+            const int got = std::sscanf(at.c_str(), "%lf,%lf,%lf", &s.x, &s.y, &s.z);
+            if (got < 2) throw InvalidArgument("--calibration-sphere wants X,Y or X,Y,Z");
             sim::appendMesh(mesh, sim::sphereMesh(s));
-            sphere = s;
+            if (!sphere) sphere = s;
+            spheres.push_back(s);
         }
         const sim::SimHeads heads = sim::makeSimHeads(calibSeed);
         sim::MotionOptions mo;
@@ -90,7 +94,7 @@ int main(int argc, char** argv) {
         mo.alarmAfter = alarmAfter;
         sim::ProfileCaster caster(mesh, heads.truth, optics, mo.xMin, mo.xMax);
         if (!truthFile.empty()) {
-            sim::TruthInfo t{&heads, optics.glassThickness, optics.refractiveIndex, optics.noiseSigma, optics.dropout, {}, sphere};
+            sim::TruthInfo t{&heads, optics.glassThickness, optics.refractiveIndex, optics.noiseSigma, optics.dropout, {}, sphere, spheres};
             for (int h = 2; h < 4; ++h)
                 t.refraction[h] = sim::refractionOffset(optics, std::acos(std::min(1.0, std::abs(heads.truth[h].laser.z()))));
             sim::writeTruth(truthFile, t);

@@ -38,7 +38,7 @@ SimHeads makeSimHeads(std::uint64_t seed) {
 IndexedMesh sphereMesh(const CalibrationSphere& s, int rings) {
     IndexedMesh m;
     const int segs = 2 * rings;
-    const Eigen::Vector3f c(static_cast<float>(s.x), static_cast<float>(s.y), static_cast<float>(s.radius));
+    const Eigen::Vector3f c(static_cast<float>(s.x), static_cast<float>(s.y), static_cast<float>(s.centreZ()));
     m.vertices.addPoint(c + Eigen::Vector3f(0, 0, static_cast<float>(s.radius)));
     for (int r = 1; r < rings; ++r) {
         const double th = std::numbers::pi * r / rings;
@@ -92,7 +92,10 @@ void writeTruth(const std::filesystem::path& path, const TruthInfo& t) {
               {"noise_sigma_mm", t.noiseSigma}, {"dropout", t.dropout},
               {"note", "ranges of heads under the glass are shortened by refraction_offset_mm; "
                        "true axes = R(reported rotation + error) * nominal, see docs/acquisition.md"}};
-    if (t.sphere) j["calibration_sphere"] = {{"centre", {t.sphere->x, t.sphere->y, t.sphere->radius}}, {"radius", t.sphere->radius}};
+    if (t.sphere) j["calibration_sphere"] = {{"centre", {t.sphere->x, t.sphere->y, t.sphere->centreZ()}}, {"radius", t.sphere->radius}};
+    json spheres = json::array();
+    for (const auto& s : t.spheres) spheres.push_back({{"centre", {s.x, s.y, s.centreZ()}}, {"radius", s.radius}});
+    if (!t.spheres.empty()) j["calibration_spheres"] = spheres;
     std::ofstream f(path);
     f << j.dump(2) << "\n";
     if (!f) throw IoError(path, "cannot write the simulator's truth file");

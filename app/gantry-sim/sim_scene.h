@@ -17,7 +17,9 @@
 namespace lithoscan::sim {
 
 struct CalibrationSphere {
-    double x = 0, y = 0, radius = 12.5;  // resting on the glass: centre at z = radius
+    double x = 0, y = 0, radius = 12.5;
+    double z = -1;  // centre height; negative: resting on the glass (z = radius)
+    double centreZ() const { return z < 0 ? radius : z; }
 };
 
 struct SimHeads {
@@ -39,6 +41,7 @@ struct TruthInfo {
     double glassThickness = 0, refractiveIndex = 0, noiseSigma = 0, dropout = 0;
     std::array<double, 4> refraction{};
     std::optional<CalibrationSphere> sphere;
+    std::vector<CalibrationSphere> spheres;  // every sphere (sphere is the first)
 };
 void writeTruth(const std::filesystem::path& path, const TruthInfo& t);
 
