@@ -48,3 +48,9 @@ if(TARGET benchmark::benchmark)
   target_link_libraries(bench_hub_decoder PRIVATE lithoscan_acquisition benchmark::benchmark)
   lithoscan_warnings(bench_hub_decoder)
 endif()
+
+# Whole-board pipeline (issue 6): N artifacts at ~150k merged points; time and peak memory
+# against 600 s and 4 GB.
+add_executable(bench_board_pipeline bench_board_pipeline.cpp)
+target_link_libraries(bench_board_pipeline PRIVATE lithoscan_processing lithoscan_synthetic TBB::tbb)
+lithoscan_warnings(bench_board_pipeline)

@@ -1,0 +1,116 @@
+// Whole-board pipeline (issue 6): a board of N artifacts (default 300) at about 150k merged
+// points each, sampled per head synthetically (synthetic/head_sampler.h) and appended to one
+// board cloud artifact by artifact (the board is held once), then grouping and the pipeline
+// (merge, register, reconstruct, fill holes; results are counted, not written). Prints the
+// per-stage times, the total, the peak resident memory and their ratios to the anchors of
+// issue 6: 600 s and 4 GB on the 2-core machine. Never pass/fail.
+//
+//   bench_board_pipeline [--artifacts N] [--points P] [--seed S]
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+
+#include "processing/grouping.h"
+#include "processing/pipeline.h"
+#include "synthetic/board_scene.h"
+#include "synthetic/head_sampler.h"
+
+using namespace lithoscan;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+double peakGb() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_maxrss) * 1024.0 / 1e9;
+}
+
+double meshArea(const IndexedMesh& m) {
+    double a = 0;
+    for (const auto& t : m.triangles)
+        a += 0.5 * (m.vertices.position(t[1]) - m.vertices.position(t[0])).cross(m.vertices.position(t[2]) - m.vertices.position(t[0])).norm();
+    return a;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int artifacts = 300;
+    double points = 150000;
+    std::uint64_t seed = 1;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        if (!std::strcmp(argv[i], "--artifacts")) artifacts = std::atoi(argv[i + 1]);
+        else if (!std::strcmp(argv[i], "--points")) points = std::atof(argv[i + 1]);
+        else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
+    }
+    std::printf("board pipeline: %d artifacts at ~%.0f merged points each, %d threads\n", artifacts, points,
+                tbb::info::default_concurrency());
+    const auto t0 = Clock::now();
+    synth::BoardOptions bo;
+    bo.artifacts = artifacts;
+    bo.seed = seed;
+    bo.closePairs = artifacts >= 10 ? artifacts / 10 : 0;
+    bo.targetEdge = 0.8;
+    bo.minGap = artifacts > 100 ? 4.0 : 10.0;
+    bo.border = 5.0;
+    const synth::BoardScene scene = synth::makeBoardScene(bo);
+    const double tScene = since(t0);
+
+    // The heads' clouds, made artifact by artifact in batches and appended: one copy of the board.
+    auto t = Clock::now();
+    PointCloud board;
+    board.enableHeads();
+    const std::size_t batch = 8;
+    for (std::size_t b = 0; b < scene.artifacts.size(); b += batch) {
+        const std::size_t e = std::min(scene.artifacts.size(), b + batch);
+        std::vector<PointCloud> parts(e - b);
+        tbb::parallel_for(b, e, [&](std::size_t i) {
+            const auto tool = synth::posedArtifact(scene, i);
+            // The sampler's density: about area / (0.9 s^2) points per full coverage.
+            synth::HeadSampleOptions ho;
+            ho.spacing = std::sqrt(meshArea(tool.mesh) / (0.9 * points));
+            ho.seed = seed * 1000 + i;
+            parts[i - b] = synth::sampleHeads(tool.mesh, ho);
+        });
+        for (auto& p : parts) board.append(p);
+    }
+    const double tSample = since(t);
+    std::printf("  scene %.1f s, head clouds %.1f s: %zu points (%.0f per artifact), peak %.2f GB so far\n", tScene, tSample, board.size(),
+                static_cast<double>(board.size()) / artifacts, peakGb());
+
+    const auto tProc = Clock::now();
+    const proc::GroupingResult groups = proc::groupArtifacts(board);
+    std::printf("  grouping %.1f s: %zu groups of %zu artifacts, %zu flagged\n", groups.seconds, groups.groups.size(), scene.artifacts.size(),
+                static_cast<std::size_t>(std::count_if(groups.groups.begin(), groups.groups.end(), [](const auto& g) { return g.flagged(); })));
+    std::size_t merged = 0, triangles = 0;
+    const proc::PipelineReport rep = proc::processGroups(board, groups, {}, [&](proc::ArtifactOutput& a) {
+        merged += a.record.merge.pointsAfter;
+        triangles += a.record.triangles;
+    });
+    const double tTotal = since(tProc);
+    const auto& s = rep.seconds;
+    std::printf("  pipeline %.1f s wall: %zu artifacts (%zu failed), %.0f merged points and %.0f triangles per artifact\n", rep.wallSeconds,
+                rep.artifacts.size(), rep.failed, static_cast<double>(merged) / std::max<std::size_t>(1, rep.artifacts.size()),
+                static_cast<double>(triangles) / std::max<std::size_t>(1, rep.artifacts.size()));
+    std::printf("  stage seconds summed over artifacts: select %.1f, merge %.1f, registration %.1f, reconstruct %.1f, fill holes %.1f\n",
+                s.select, s.merge, s.registration, s.reconstruct, s.fillHoles);
+    const double peak = peakGb();
+    std::printf("  processing (grouping + pipeline) %.1f s = %.3f of 600 s; peak RSS %.2f GB = %.3f of 4 GB\n", tTotal, tTotal / 600.0, peak,
+                peak / 4.0);
+    if (artifacts != 300)
+        std::printf("  extrapolated to 300 artifacts (linear in artifacts): %.0f s = %.2f of 600 s\n", tTotal * 300.0 / artifacts,
+                    tTotal * 300.0 / artifacts / 600.0);
+    return rep.failed ? 1 : 0;
+}
