@@ -78,9 +78,9 @@ int main(int argc, char** argv) {
         std::vector<PointCloud> parts(e - b);
         tbb::parallel_for(b, e, [&](std::size_t i) {
             const auto tool = synth::posedArtifact(scene, i);
-            // The sampler's density: about area / (0.9 s^2) points per full coverage.
+            // Measured: the merged cloud holds about area / (1.43 s^2) points.
             synth::HeadSampleOptions ho;
-            ho.spacing = std::sqrt(meshArea(tool.mesh) / (0.9 * points));
+            ho.spacing = std::sqrt(meshArea(tool.mesh) / (1.43 * points));
             ho.seed = seed * 1000 + i;
             parts[i - b] = synth::sampleHeads(tool.mesh, ho);
         });
