@@ -55,24 +55,10 @@ void addCalibrateCommand(CLI::App& root) {
         if (opt->json) {
             nlohmann::json heads = nlohmann::json::array();
             for (const auto& h : r.heads) {
-                nlohmann::json s = nlohmann::json::array();
-                for (const auto& o : h.spheres)
-                    s.push_back({{"sphere", o.sphere}, {"points", o.points}, {"centre_error_before_mm", o.errorBefore},
-                                 {"centre_error_after_mm", o.errorAfter}});
-                heads.push_back({{"head", std::string(1, headLetter(h.head))},
-                                 {"ok", h.ok},
-                                 {"message", h.message},
-                                 {"start", h.start},
-                                 {"iterations", h.iterations},
-                                 {"points", h.points},
-                                 {"rms_before_mm", h.rmsBefore},
-                                 {"rms_after_mm", h.rmsAfter},
-                                 {"p95_after_mm", h.p95After},
-                                 {"origin_change_mm", h.originChange},
-                                 {"rotation_change_deg", h.rotationChangeDegrees},
-                                 {"offset", {h.calibrated.offset[0], h.calibrated.offset[1], h.calibrated.offset[2]}},
-                                 {"rotation", {h.calibrated.rotation[0], h.calibrated.rotation[1], h.calibrated.rotation[2]}},
-                                 {"spheres", s}});
+                nlohmann::json head = proc::residualsJson(h);
+                head["offset"] = {h.calibrated.offset[0], h.calibrated.offset[1], h.calibrated.offset[2]};
+                head["rotation"] = {h.calibrated.rotation[0], h.calibrated.rotation[1], h.calibrated.rotation[2]};
+                heads.push_back(std::move(head));
             }
             std::cout << nlohmann::json{{"session", opt->session}, {"ok", r.ok()}, {"heads", heads}, {"seconds", r.seconds}}.dump(2)
                       << "\n";

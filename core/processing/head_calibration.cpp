@@ -301,34 +301,39 @@ void writeCalibrationTarget(const std::filesystem::path& path, const Calibration
     if (!f) throw IoError(path, "cannot write the calibration target");
 }
 
+json residualsJson(const HeadCalibrationResult& h) {
+    json spheres = json::array();
+    for (const auto& s : h.spheres)
+        spheres.push_back({{"sphere", s.sphere}, {"points", s.points}, {"centre_error_before_mm", s.errorBefore},
+                           {"centre_error_after_mm", s.errorAfter}});
+    return {{"head", std::string(1, headLetter(h.head))},
+            {"ok", h.ok},
+            {"message", h.message},
+            {"start", h.start},
+            {"iterations", h.iterations},
+            {"points", h.points},
+            {"rms_before_mm", h.rmsBefore},
+            {"rms_after_mm", h.rmsAfter},
+            {"p95_after_mm", h.p95After},
+            {"origin_change_mm", h.originChange},
+            {"rotation_change_deg", h.rotationChangeDegrees},
+            {"spheres", spheres}};
+}
+
 void writeCalibration(const std::filesystem::path& path, const CalibrationResult& r, const CalibrationTarget& t) {
     json heads = json::array();
     for (const auto& h : r.heads) {
         const auto& c = h.ok ? h.calibrated : h.reported;
-        json spheres = json::array();
-        for (const auto& s : h.spheres)
-            spheres.push_back({{"sphere", s.sphere}, {"points", s.points}, {"centre_error_before_mm", s.errorBefore},
-                               {"centre_error_after_mm", s.errorAfter}});
-        heads.push_back({{"head", std::string(1, headLetter(h.head))},
-                         {"ok", h.ok},
-                         {"message", h.message},
-                         {"offset", {c.offset[0], c.offset[1], c.offset[2]}},
-                         {"rotation", {c.rotation[0], c.rotation[1], c.rotation[2]}},
-                         {"flags", c.flags},
-                         {"native_points", c.nativePoints},
-                         {"native_spacing_um", c.nativeSpacingUm},
-                         {"range", {c.rangeMin, c.rangeMax}},
-                         {"reported", {{"offset", {h.reported.offset[0], h.reported.offset[1], h.reported.offset[2]}},
-                                       {"rotation", {h.reported.rotation[0], h.reported.rotation[1], h.reported.rotation[2]}}}},
-                         {"start", h.start},
-                         {"iterations", h.iterations},
-                         {"points", h.points},
-                         {"rms_before_mm", h.rmsBefore},
-                         {"rms_after_mm", h.rmsAfter},
-                         {"p95_after_mm", h.p95After},
-                         {"origin_change_mm", h.originChange},
-                         {"rotation_change_deg", h.rotationChangeDegrees},
-                         {"spheres", spheres}});
+        json head = residualsJson(h);
+        head["offset"] = {c.offset[0], c.offset[1], c.offset[2]};
+        head["rotation"] = {c.rotation[0], c.rotation[1], c.rotation[2]};
+        head["flags"] = c.flags;
+        head["native_points"] = c.nativePoints;
+        head["native_spacing_um"] = c.nativeSpacingUm;
+        head["range"] = {c.rangeMin, c.rangeMax};
+        head["reported"] = {{"offset", {h.reported.offset[0], h.reported.offset[1], h.reported.offset[2]}},
+                            {"rotation", {h.reported.rotation[0], h.reported.rotation[1], h.reported.rotation[2]}}};
+        heads.push_back(std::move(head));
     }
     json target = json::array();
     for (const auto& sp : t.spheres) target.push_back({{"centre", v3(sp.centre)}, {"radius", sp.radius}});

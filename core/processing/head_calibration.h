@@ -19,6 +19,7 @@
 // and used by board_points.h from then on.
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
 #include <array>
 #include <cstddef>
 #include <filesystem>
@@ -87,6 +88,10 @@ struct CalibrationResult {
 CalibrationResult calibrateHeads(const BoardSamples& samples, const HeadCalibrations& reported,
                                  const CalibrationTarget& target, const CalibrationOptions& options = {},
                                  const Progress& progress = {});
+
+// A head's outcome and residuals as JSON fields, the part that calibration.json and
+// `lithoscan-cli calibrate --json` both report (each adds its own records).
+nlohmann::json residualsJson(const HeadCalibrationResult& head);
 
 // calibration.json: the calibrated records, the residuals and the target.
 void writeCalibration(const std::filesystem::path& path, const CalibrationResult& result, const CalibrationTarget& target);
