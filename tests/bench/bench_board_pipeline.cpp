@@ -50,10 +50,15 @@ int main(int argc, char** argv) {
     int artifacts = 300;
     double points = 150000;
     std::uint64_t seed = 1;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (!std::strcmp(argv[i], "--artifacts")) artifacts = std::atoi(argv[i + 1]);
-        else if (!std::strcmp(argv[i], "--points")) points = std::atof(argv[i + 1]);
-        else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
+    for (int i = 1; i < argc; i += 2) {
+        const bool hasValue = i + 1 < argc;
+        if (hasValue && !std::strcmp(argv[i], "--artifacts")) artifacts = std::atoi(argv[i + 1]);
+        else if (hasValue && !std::strcmp(argv[i], "--points")) points = std::atof(argv[i + 1]);
+        else if (hasValue && !std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
+        else {
+            std::fprintf(stderr, "usage: bench_board_pipeline [--artifacts N (300)] [--points P (150000)] [--seed S (1)]\n");
+            return std::strcmp(argv[i], "--help") == 0 ? 0 : 2;
+        }
     }
     std::printf("board pipeline: %d artifacts at ~%.0f merged points each, %d threads\n", artifacts, points,
                 tbb::info::default_concurrency());
