@@ -1,45 +1,114 @@
-// lithoscan-cli demo: the headless main job. It lays synthetic tools on the board, scans the
-// board on the simulated gantry (lithoscan-gantry-sim, issue 5; board-scan.ply), and, until the
-// whole-board pipeline exists (issue 6: grouping, registration, merging), "scans" each tool with
-// the scan sampler, reconstructs it, and writes clouds, meshes and the scene into a folder.
+// lithoscan-cli demo: the headless main job, the whole procedure of the seed paper on the
+// simulated gantry (issues 5 and 6):
+//   1. the calibration artifact (five spheres on stand-offs) is scanned and the four heads are
+//      calibrated from it (the simulator's heads carry deliberate errors; its truth file tells
+//      how close the calibration came);
+//   2. synthetic stone tools are laid on the board (scene.json) and the board is scanned;
+//   3. the board's points are grouped into artifacts, and each artifact is merged, registered,
+//      reconstructed and its holes filled in worker threads (process_session.h);
+//   4. each mesh is compared with the ground truth of the tool it was found to be.
+// Everything is left in the output folder: both sessions, calibration.json, scene.json and,
+// per artifact, its merged cloud, mesh and record (artifacts/).
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "base/error.h"
 #include "cli/command.h"
 #include "cli/demo_gantry.h"
-#include "io/mesh_io.h"
-#include "mesh/mesh_stats.h"
+#include "cli/process_session.h"
 #include "mesh/surface_distance.h"
-#include "reconstruction/reconstruction.h"
+#include "processing/head_calibration.h"
 #include "synthetic/board_scene.h"
-#include "synthetic/scan_sampler.h"
 #include "synthetic/scene_json.h"
 #include "synthetic/tool_types.h"
 
 namespace lithoscan::cli {
 namespace {
 
+namespace fs = std::filesystem;
+
 struct DemoArgs {
     std::string out = "lithoscan-demo";
     int artifacts = 6;
     std::uint64_t seed = 1;
-    double spacing = 0.3;
+    double pitch = 0.5;
     double noise = 0.02;
-    bool gantry = true;
-    double gantryPitch = 1.0;
+    double speed = 100;
 };
 
+// The calibration artifact: spheres on stand-offs of different heights, so that the heads'
+// errors along z show, spread over the part of the board the spheres are scanned in.
+const std::vector<std::string> kSpheres = {"130,112", "200,160,30", "270,140", "160,205,20", "250,200"};
+constexpr acq::ScanRegion kSphereRegion{60, 80, 340, 240};
+
+std::string fixed(double v, int digits) {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(digits) << v;
+    return s.str();
+}
+
+std::vector<std::string> simArgs(const DemoArgs& a, std::vector<std::string> args) {
+    args.insert(args.end(), {"--speed", fixed(a.speed, 1), "--noise", fixed(a.noise, 4)});
+    return args;
+}
+
+// Step 1: scans the spheres, calibrates the heads and stores calibration.json in the session.
+fs::path calibrate(const DemoArgs& a) {
+    const fs::path truthFile = fs::path(a.out) / "calibration-truth.json", session = fs::path(a.out) / "calibration-session";
+    std::vector<std::string> args = {"--artifacts", "0", "--truth", truthFile.string()};
+    for (const auto& s : kSpheres) args.insert(args.end(), {"--calibration-sphere", s});
+    {
+        SimulatedGantry gantry(a.out, "calibration", simArgs(a, args));
+        scanOnGantry(gantry, kSphereRegion, a.pitch, session, "calibration scan (" + std::to_string(kSpheres.size()) + " spheres)");
+    }
+    proc::SessionInfo info;
+    const proc::BoardSamples samples = proc::sessionSamples(session, &info);
+    const proc::CalibrationTarget target = proc::readCalibrationTarget(truthFile);
+    const proc::CalibrationResult r = proc::calibrateHeads(samples, info.factory(), target);
+    for (const auto& h : r.heads) {
+        std::cout << "  head " << headLetter(h.head) << ": ";
+        if (!h.ok) {
+            std::cout << "FAILED: " << h.message << "\n";
+            continue;
+        }
+        std::cout << h.spheres.size() << " spheres, residual " << fixed(h.rmsBefore, 3) << " -> " << fixed(h.rmsAfter, 4)
+                  << " mm rms; head corrected by " << fixed(h.originChange, 3) << " mm and " << fixed(h.rotationChangeDegrees, 3)
+                  << " deg\n";
+    }
+    if (!r.ok()) throw Error("the demo's head calibration failed (see above); nothing was processed");
+    proc::writeCalibration(session / proc::kCalibrationFile, r, target);
+    std::cout << "calibration: " << fixed(r.seconds, 1) << " s -> " << (session / proc::kCalibrationFile).string() << "\n\n";
+    return session / proc::kCalibrationFile;
+}
+
+// The scene's tool whose centre on the board is nearest to a group's centroid.
+std::size_t nearestTool(const synth::BoardScene& scene, const Eigen::Vector3d& c) {
+    std::size_t best = 0;
+    double bestD = 1e300;
+    for (std::size_t k = 0; k < scene.artifacts.size(); ++k) {
+        const Eigen::Vector3d t = scene.artifacts[k].pose.translation;
+        const double d = std::hypot(t.x() - c.x(), t.y() - c.y());
+        if (d < bestD) bestD = d, best = k;
+    }
+    return best;
+}
+
 void runDemo(const DemoArgs& a) {
-    namespace fs = std::filesystem;
     const auto t0 = std::chrono::steady_clock::now();
     std::error_code ec;
     fs::create_directories(a.out, ec);
     if (ec) throw IoError(a.out, "cannot create the demo folder: " + ec.message());
+
+    const fs::path calibration = calibrate(a);
 
     synth::BoardOptions options;
     options.artifacts = a.artifacts;
@@ -48,53 +117,70 @@ void runDemo(const DemoArgs& a) {
     const synth::BoardScene scene = synth::makeBoardScene(options);
     const fs::path scenePath = fs::path(a.out) / "scene.json";
     synth::writeBoardScene(scenePath, scene);
-    std::cout << "demo: " << scene.artifacts.size() << " synthetic stone tools on the " << scene.boardWidth << " x "
-              << scene.boardDepth << " mm board (seed " << a.seed << ") -> " << scenePath.string() << "\n";
-    if (a.gantry) scanOnSimulatedGantry(scene, scenePath, a.out, a.gantryPitch);
-    std::cout << "  scanning at " << a.spacing << " mm with " << a.noise << " mm noise, then reconstructing\n\n";
-    std::cout << std::left << std::setw(4) << "id" << std::setw(14) << "type" << std::right << std::setw(9) << "length"
-              << std::setw(9) << "points" << std::setw(10) << "triangles" << std::setw(8) << "layers" << std::setw(7)
-              << "holes" << std::setw(11) << "p95 err" << std::setw(8) << "sec" << "\n";
-    for (std::size_t i = 0; i < scene.artifacts.size(); ++i) {
-        const synth::StoneTool tool = synth::posedArtifact(scene, i);
-        synth::SampleOptions sample;
-        sample.spacing = a.spacing;
-        sample.noise = a.noise;
-        sample.seed = a.seed * 1000 + i;
-        const synth::SampledCloud scan = synth::sampleScan(tool.mesh, sample);
-        const std::string stem = "artifact-" + std::to_string(scene.artifacts[i].id);
-        writeMesh(fs::path(a.out) / (stem + "-truth.ply"), tool.mesh);
-        writePointCloud(fs::path(a.out) / (stem + "-scan.ply"), scan.cloud);
-
-        ReconstructionReport report;
-        const IndexedMesh mesh = reconstruct(scan.cloud, {}, {}, &report);
-        writeMesh(fs::path(a.out) / (stem + "-mesh.ply"), mesh);
-        const MeshStats stats = computeMeshStats(mesh);
-        const SurfaceComparison cmp = compareWithReference(mesh, SurfaceDistance(tool.mesh));
-        std::cout << std::left << std::setw(4) << scene.artifacts[i].id << std::setw(14) << synth::toolTypeName(tool.type)
-                  << std::right << std::fixed << std::setprecision(1) << std::setw(7) << tool.length << "mm"
-                  << std::setw(9) << scan.cloud.size() << std::setw(10) << mesh.triangles.size() << std::setw(8)
-                  << (report.layersUsed ? "2" : "1") << std::setw(7) << stats.boundaryLoops << std::setprecision(3)
-                  << std::setw(9) << cmp.p95Distance << "mm" << std::setprecision(2) << std::setw(8)
-                  << report.secondsTotal << "\n";
+    std::cout << scene.artifacts.size() << " synthetic stone tools on the " << scene.boardWidth << " x " << scene.boardDepth
+              << " mm board (seed " << a.seed << ") -> " << scenePath.string() << "\n";
+    const fs::path session = fs::path(a.out) / "board-session";
+    {
+        SimulatedGantry gantry(a.out, "board", simArgs(a, {"--scene", fs::absolute(scenePath).string()}));
+        scanOnGantry(gantry, regionAround(scene, 5), a.pitch, session, "board scan");
     }
+    fs::copy_file(calibration, session / proc::kCalibrationFile, fs::copy_options::overwrite_existing);
+
+    SessionProcessing job;
+    job.session = session;
+    job.out = fs::path(a.out) / "artifacts";
+    std::size_t flagged = 0;
+    job.onGroups = [&](const proc::GroupingResult& g) {
+        std::cout << "grouping: " << g.groups.size() << " artifacts found (" << scene.artifacts.size() << " laid on the board), "
+                  << g.glassPoints << " glass and " << g.strayPoints << " stray points rejected\n";
+        for (const auto& gr : g.groups)
+            if (gr.flagged()) ++flagged, std::cout << "  group " << gr.id << ": " << gr.describeFlags() << "  (a curator confirms)\n";
+        std::cout << "\n" << std::left << std::setw(4) << "id" << std::setw(14) << "tool" << std::right << std::setw(9) << "length"
+                  << std::setw(18) << "points (merged)" << std::setw(10) << "triangles" << std::setw(8) << "layers" << std::setw(8)
+                  << "holes" << std::setw(10) << "p95 err" << std::setw(7) << "sec" << "\n";
+    };
+    job.onArtifact = [&](const proc::ArtifactOutput& out) {
+        const auto& r = out.record;
+        const std::size_t k = nearestTool(scene, r.boardCentroid);
+        const synth::StoneTool truth = synth::posedArtifact(scene, k);
+        std::cout << std::left << std::setw(4) << r.group << std::setw(14) << synth::toolTypeName(truth.type) << std::right
+                  << std::setw(7) << fixed(truth.length, 1) << "mm";
+        if (!r.ok) {
+            std::cout << "  FAILED: " << r.error << "\n";
+            return;
+        }
+        IndexedMesh board = out.mesh.clone();  // back on the board, where the ground truth is
+        for (std::size_t i = 0; i < board.vertices.size(); ++i)
+            board.vertices.setPosition(i, r.frame.toBoard(board.vertices.position(i).cast<double>()).cast<float>());
+        const SurfaceComparison cmp = compareWithReference(board, SurfaceDistance(truth.mesh), static_cast<float>(a.noise));
+        std::cout << std::setw(18) << (std::to_string(r.merge.pointsBefore) + " -> " + std::to_string(r.merge.pointsAfter))
+                  << std::setw(10) << r.triangles << std::setw(8) << (r.layersUsed ? "2" : "1") << std::setw(8)
+                  << (std::to_string(r.holesFilled) + "/" + std::to_string(r.holesFound)) << std::setw(8)
+                  << fixed(cmp.p95Distance, 3) << "mm" << std::setw(7) << fixed(r.seconds.total(), 2) << "\n";
+    };
+    const SessionProcessingResult result = processSession(job);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << "\nwrote scene.json and, per artifact, -truth.ply (ground truth), -scan.ply (points) and -mesh.ply"
-              << " (reconstruction) into " << a.out << " in " << std::setprecision(1) << seconds << " s\n";
+    std::cout << "\n" << result.report.artifacts.size() - result.report.failed << " of " << scene.artifacts.size()
+              << " tools scanned, grouped, merged, reconstructed and filled in " << fixed(seconds, 1) << " s"
+              << (flagged ? " (" + std::to_string(flagged) + " groups flagged for the curator)" : "") << ".\n"
+              << "Per artifact: cloud, mesh and record in " << job.out.string() << "; the sessions, calibration.json and"
+              << " scene.json (the ground truth) in " << a.out << "\n";
+    if (result.report.failed) throw ExitCode{3};
 }
 
 }  // namespace
 
 void addDemoCommand(CLI::App& root) {
     auto args = std::make_shared<DemoArgs>();
-    CLI::App* cmd = root.add_subcommand("demo", "Lay synthetic stone tools on the board, scan and reconstruct them");
-    cmd->add_option("--out", args->out, "Folder for the scene, clouds and meshes")->capture_default_str();
+    CLI::App* cmd = root.add_subcommand("demo", "Calibrate the simulated gantry, scan a board of synthetic tools and process it");
+    cmd->add_option("--out", args->out, "Folder for the sessions, the scene and the artifacts")->capture_default_str();
     cmd->add_option("--artifacts", args->artifacts, "How many tools")->check(CLI::Range(1, 300))->capture_default_str();
     cmd->add_option("--seed", args->seed, "Seed of the board")->capture_default_str();
-    cmd->add_option("--spacing", args->spacing, "Scan spacing in mm")->check(CLI::Range(0.05, 5.0))->capture_default_str();
-    cmd->add_option("--noise", args->noise, "Scan noise in mm")->check(CLI::Range(0.0, 1.0))->capture_default_str();
-    cmd->add_flag("--gantry,!--no-gantry", args->gantry, "Also scan the board on lithoscan-gantry-sim (default on)");
-    cmd->add_option("--gantry-pitch", args->gantryPitch, "Pitch of the gantry scan in mm")->capture_default_str();
+    cmd->add_option("--pitch", args->pitch, "Scan pitch in mm (between profiles and between their samples)")
+        ->check(CLI::Range(0.1, 6.4))->capture_default_str();
+    cmd->add_option("--noise", args->noise, "The heads' range noise in mm")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+    cmd->add_option("--speed", args->speed, "The simulated gantry runs this many times faster than a real one")
+        ->check(CLI::PositiveNumber)->capture_default_str();
     cmd->callback([args] { runDemo(*args); });
 }
 

@@ -1,16 +1,47 @@
-// The gantry part of `lithoscan-cli demo` (issue 5): the scene scanned on lithoscan-gantry-sim.
+// The gantry part of `lithoscan-cli demo`: lithoscan-gantry-sim started as a child process, and
+// scan sessions run on it (core/acquisition/scan_session.h), as a curator's would be on the
+// real gantry.
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
+#include <sys/types.h>
+
+#include "acquisition/scan_plan.h"
+#include "geometry/point_cloud.h"
 #include "synthetic/board_scene.h"
 
 namespace lithoscan::cli {
 
-// Scans the board region holding the scene's tools on a simulator started for it, and writes
-// `out`/board-scan.ply and the session folder `out`/gantry-session. Returns false (after saying
-// so) when the simulator is not installed beside lithoscan-cli; throws Error when the scan fails.
-bool scanOnSimulatedGantry(const synth::BoardScene& scene, const std::filesystem::path& sceneFile,
-                           const std::filesystem::path& out, double pitch);
+// The simulator, started with `args` (its two pty links and its log in `workDir`, named after
+// `name`), stopped (SIGTERM, then SIGKILL) when this goes away. Throws Error when
+// lithoscan-gantry-sim is neither beside lithoscan-cli nor in LITHOSCAN_GANTRY_SIM, or when it
+// does not come up.
+class SimulatedGantry {
+public:
+    SimulatedGantry(const std::filesystem::path& workDir, const std::string& name, std::vector<std::string> args);
+    ~SimulatedGantry();
+    SimulatedGantry(const SimulatedGantry&) = delete;
+    SimulatedGantry& operator=(const SimulatedGantry&) = delete;
+
+    std::string motion() const { return motion_.string(); }
+    std::string sensors() const { return sensors_.string(); }
+
+private:
+    bool exited();
+    std::filesystem::path motion_, sensors_, log_;
+    pid_t pid_ = -1;
+};
+
+// Scans `region` at `pitch` (mm) into the session folder `sessionDir` (replacing an earlier one),
+// printing a line per scanned line under `what`; returns the points with the hub's factory
+// calibration. Throws Error when the scan fails.
+PointCloud scanOnGantry(const SimulatedGantry& gantry, const acq::ScanRegion& region, double pitch,
+                        const std::filesystem::path& sessionDir, const std::string& what);
+
+// The part of the board that the scene's tools lie on, with a margin (mm), clipped to the board.
+acq::ScanRegion regionAround(const synth::BoardScene& scene, double margin);
 
 }  // namespace lithoscan::cli

@@ -55,12 +55,19 @@ HeadGeometry geometryFromCalibration(const HeadCalibration& c) {
     return g;
 }
 
-void profileToPoints(const ProfileMessage& p, const HeadGeometry& g, double spacingMm, PointCloud& out) {
+double acrossPerLateral(const HeadGeometry& g) {
+    if (std::abs(g.laser.z()) < 1e-9) return g.lateral.y();
+    return g.lateral.y() - g.lateral.z() * g.laser.y() / g.laser.z();
+}
+
+void profileToPoints(const ProfileMessage& p, const HeadGeometry& g, double spacingMm, PointCloud& out, const LateralBand& band) {
     const Eigen::Vector3d base = Eigen::Vector3d(p.encoderXUm * 1e-3, p.encoderYUm * 1e-3, 0) + g.origin;
     for (std::size_t j = 0; j < p.ranges.size(); ++j) {
         if (p.ranges[j] == 0) continue;
         const int i = p.first + static_cast<int>(j);
-        const Eigen::Vector3d q = base + lateralOf(i, p.total, spacingMm) * g.lateral + (p.ranges[j] * kRangeUnit) * g.laser;
+        const double u = lateralOf(i, p.total, spacingMm);
+        if (!band.keeps(u)) continue;
+        const Eigen::Vector3d q = base + u * g.lateral + (p.ranges[j] * kRangeUnit) * g.laser;
         out.addPoint(q.cast<float>());
         if (out.hasHeads()) out.setHead(out.size() - 1, headFromIndex(p.head));
     }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -35,9 +36,29 @@ HeadCalibration nominalCalibration(Head h);
 // The geometry a calibration record describes (origin from `offset`, axes rotated by `rotation`).
 HeadGeometry geometryFromCalibration(const HeadCalibration& c);
 
+// The part of a laser line that a profile keeps, as offsets across the scan lines (board y, mm)
+// from the line's centre at the sample's own height: offset = u * acrossPerLateral for the
+// sample at lateral coordinate u. Neighbouring scan lines overlap (scan_plan.h), so each head
+// sees the strip between them twice; cutting both lines at the strip's middle keeps every
+// surface point once (board_points.cpp).
+struct LateralBand {
+    double acrossPerLateral = 1.0;  // see acrossPerLateral()
+    double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+    bool keeps(double u) const {
+        const double s = u * acrossPerLateral;
+        return s > lo && s <= hi;
+    }
+};
+// How far across the lines (board y) a sample moves per mm of lateral coordinate, measured on
+// the plane of constant height (so that a tilted laser does not move the cut with the height):
+// lateral.y - lateral.z * laser.y / laser.z.
+double acrossPerLateral(const HeadGeometry& g);
+
 // Points of one profile: `spacing` mm between samples, `carriage` the encoder position.
-// Appends one point per non-zero range to `out` (with the head id when `out` has heads on).
-void profileToPoints(const ProfileMessage& p, const HeadGeometry& g, double spacingMm, PointCloud& out);
+// Appends one point per non-zero range inside `band` to `out` (with the head id when `out` has
+// heads on).
+void profileToPoints(const ProfileMessage& p, const HeadGeometry& g, double spacingMm, PointCloud& out,
+                     const LateralBand& band = {});
 
 // Lateral coordinate of sample i of a profile of `total` samples.
 inline double lateralOf(int i, int total, double spacingMm) { return (i - (total - 1) * 0.5) * spacingMm; }

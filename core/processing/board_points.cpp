@@ -26,7 +26,7 @@ HeadCalibrations SessionInfo::factory() const {
 
 SessionInfo forEachSessionProfile(const std::filesystem::path& dir,
                                   const std::function<void(const SessionInfo&)>& onHello,
-                                  const std::function<void(const acq::ProfileMessage&)>& visit) {
+                                  const std::function<void(const acq::ProfileMessage&, std::uint32_t)>& visit) {
     SessionInfo info;
     info.dir = dir;
     const auto planPath = dir / "session.json";
@@ -40,6 +40,15 @@ SessionInfo forEachSessionProfile(const std::filesystem::path& dir,
     const auto pitchUm = static_cast<std::int64_t>(std::llround(info.pitch * 1000));
 
     const auto journal = acq::readJournal(dir / "journal.lsj");
+    // The lines' carriage y first, so that each profile's neighbours are known when it is visited.
+    for (const auto& e : journal.entries) {
+        if (e.type != acq::JournalRecord::Profile) continue;
+        acq::ByteReader rd(e.payload);
+        const auto line = rd.get<std::uint32_t>();
+        if (info.lineY.contains(line)) continue;
+        auto p = acq::ProfileMessage::decode(rd.rest());
+        if (acq::parsedOk(p)) info.lineY[line] = std::get<acq::ProfileMessage>(p).encoderYUm * 1e-3;
+    }
     bool haveHello = false;
     std::map<std::tuple<std::uint32_t, std::int64_t, std::uint8_t>, bool> seen;
     for (const auto& e : journal.entries) {
@@ -70,13 +79,27 @@ SessionInfo forEachSessionProfile(const std::filesystem::path& dir,
                 continue;
             }
             ++info.profiles;
-            visit(m);
+            visit(m, line);
         } else if (e.type == acq::JournalRecord::SessionDone) {
             info.complete = true;
         }
     }
     if (!haveHello) throw IoError(dir / "journal.lsj", "the journal holds no HELLO of the sensor hub");
     return info;
+}
+
+acq::LateralBand lineBand(const SessionInfo& info, std::uint32_t line, const acq::HeadGeometry& g) {
+    acq::LateralBand band;
+    band.acrossPerLateral = acq::acrossPerLateral(g);
+    const auto self = info.lineY.find(line);
+    if (self == info.lineY.end()) return band;
+    const double y = self->second;
+    for (const auto& [other, oy] : info.lineY) {
+        if (other == line || std::abs(oy - y) < 1e-6) continue;
+        if (oy > y) band.hi = std::min(band.hi, (oy - y) / 2);
+        else band.lo = std::max(band.lo, (oy - y) / 2);
+    }
+    return band;
 }
 
 BoardSamples sessionSamples(const std::filesystem::path& dir, SessionInfo* infoOut) {
@@ -87,7 +110,7 @@ BoardSamples sessionSamples(const std::filesystem::path& dir, SessionInfo* infoO
         [&](const SessionInfo& i) {
             for (int h = 0; h < kHeadCount; ++h) spacing[static_cast<std::size_t>(h)] = i.lateralSpacing(h);
         },
-        [&](const acq::ProfileMessage& m) {
+        [&](const acq::ProfileMessage& m, std::uint32_t) {
             auto& hs = out[m.head];
             for (std::size_t j = 0; j < m.ranges.size(); ++j) {
                 if (m.ranges[j] == 0) continue;
@@ -122,6 +145,7 @@ PointCloud sessionBoardPoints(const std::filesystem::path& dir, const std::optio
     cloud.enableHeads();
     std::array<acq::HeadGeometry, kHeadCount> g{};
     std::array<double, kHeadCount> spacing{};
+    std::map<std::uint32_t, std::array<acq::LateralBand, kHeadCount>> bands;
     const SessionInfo info = forEachSessionProfile(
         dir,
         [&](const SessionInfo& i) {
@@ -130,8 +154,13 @@ PointCloud sessionBoardPoints(const std::filesystem::path& dir, const std::optio
                 g[static_cast<std::size_t>(h)] = acq::geometryFromCalibration(use[static_cast<std::size_t>(h)]);
                 spacing[static_cast<std::size_t>(h)] = i.lateralSpacing(h);
             }
+            for (const auto& [line, y] : i.lineY)
+                for (int h = 0; h < kHeadCount; ++h)
+                    bands[line][static_cast<std::size_t>(h)] = lineBand(i, line, g[static_cast<std::size_t>(h)]);
         },
-        [&](const acq::ProfileMessage& m) { acq::profileToPoints(m, g[m.head], spacing[m.head], cloud); });
+        [&](const acq::ProfileMessage& m, std::uint32_t line) {
+            acq::profileToPoints(m, g[m.head], spacing[m.head], cloud, bands[line][m.head]);
+        });
     if (infoOut) *infoOut = info;
     if (usedStored) *usedStored = stored;
     return cloud;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -29,18 +30,24 @@ struct SessionInfo {
     std::uint16_t lateralStep = 5;   // native samples per profile sample
     std::size_t profiles = 0, duplicates = 0;
     bool complete = false;           // the journal ends with SessionDone
+    std::map<std::uint32_t, double> lineY;  // carriage y (mm) of every scan line in the journal
 
     double lateralSpacing(int head) const;  // mm between the samples of a profile
     HeadCalibrations factory() const;
 };
 
 // Reads session.json and the journal of a session folder, calls onHello once the hub's HELLO
-// is read (before any profile), then visit once per kept profile (first occurrence of each
-// place, in journal order). Throws IoError for a folder that holds no session or a journal
-// without the hub's HELLO.
+// is read (before any profile; info.lineY is complete then), then visit once per kept profile
+// (first occurrence of each place, in journal order) with its scan line. Throws IoError for a
+// folder that holds no session or a journal without the hub's HELLO.
 SessionInfo forEachSessionProfile(const std::filesystem::path& sessionDir,
                                   const std::function<void(const SessionInfo&)>& onHello,
-                                  const std::function<void(const acq::ProfileMessage&)>& visit);
+                                  const std::function<void(const acq::ProfileMessage&, std::uint32_t line)>& visit);
+
+// What of line `line`'s profiles of a head with geometry `g` is kept: neighbouring lines
+// overlap by a few mm, so each line keeps the strip up to the middle between its centre and its
+// neighbours' (a line with no neighbour on a side keeps all of that side).
+acq::LateralBand lineBand(const SessionInfo& info, std::uint32_t line, const acq::HeadGeometry& g);
 
 // Every sample of one head as the hub measured it: carriage (X, Y), lateral coordinate u along
 // the laser line, range r along the laser (mm). p = (X, Y, 0) + origin + u * lateral + r * laser.
@@ -56,7 +63,8 @@ inline Eigen::Vector3d samplePoint(const acq::HeadGeometry& g, const Eigen::Vect
     return Eigen::Vector3d(s[0], s[1], 0) + g.origin + s[2] * g.lateral + s[3] * g.laser;
 }
 
-// The board's points of every head with the given calibration (with head ids), ordered by place.
+// The board's points of every head with the given calibration (with head ids), ordered by place;
+// the strips that neighbouring lines share are kept once (lineBand).
 // `calibration` empty: the one stored in the session folder (calibration.json) when there is
 // one, else the hub's factory calibration; `usedStored` says which.
 PointCloud sessionBoardPoints(const std::filesystem::path& sessionDir, const std::optional<HeadCalibrations>& calibration = {},

@@ -165,20 +165,22 @@ TEST(Cli, ReconstructRefusesBadOptionsAndTooFewPoints) {
     EXPECT_FALSE(std::filesystem::exists(out));
 }
 
-TEST(Cli, DemoScansAndReconstructsABoard) {
+TEST(Cli, DemoCalibratesScansAndProcessesABoard) {
     test::ScratchDir dir;
     const auto out = dir / "demo";
-    const auto r = cli("demo --artifacts 2 --seed 3 --spacing 0.5 --out '" + out.string() + "'", dir);
-    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto r = cli("demo --artifacts 2 --seed 3 --out '" + out.string() + "'", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    // The heads were calibrated on the simulator's spheres, and the board was processed with it.
+    EXPECT_TRUE(std::filesystem::exists(out / "calibration-session" / "calibration.json"));
+    EXPECT_TRUE(std::filesystem::exists(out / "board-session" / "calibration.json"));
     EXPECT_TRUE(std::filesystem::exists(out / "scene.json"));
-    for (const char* suffix : {"-truth.ply", "-scan.ply", "-mesh.ply"}) {
-        bool found = false;
-        for (const auto& e : std::filesystem::directory_iterator(out))
-            found |= e.path().filename().string().ends_with(suffix);
-        EXPECT_TRUE(found) << suffix;
-    }
+    std::ifstream f(out / "artifacts" / "summary.json");
+    const auto summary = nlohmann::json::parse(f);
+    EXPECT_EQ(summary["calibration"], "calibration.json");
+    EXPECT_EQ(summary["artifacts"].get<int>(), 2);
+    EXPECT_EQ(summary["failed"].get<int>(), 0);
+    for (const char* name : {"artifact-000-mesh.ply", "artifact-001-mesh.ply"})
+        EXPECT_GT(readMesh(out / "artifacts" / name).triangles.size(), 500u) << name;
+    EXPECT_NE(r.out.find("2 artifacts found (2 laid on the board)"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("p95 err"), std::string::npos) << r.out;
-    // The board was also scanned on the simulated gantry (issue 5).
-    EXPECT_NE(r.out.find("gantry: "), std::string::npos) << r.out;
-    EXPECT_GT(readPointCloud(out / "board-scan.ply").size(), 1000u);
 }

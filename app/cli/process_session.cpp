@@ -1,0 +1,65 @@
+#include "cli/process_session.h"
+
+#include <chrono>
+#include <fstream>
+
+#include "base/error.h"
+#include "cli/process_output.h"
+
+namespace lithoscan::cli {
+
+namespace {
+double since(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+void writeJsonFile(const std::filesystem::path& p, const nlohmann::json& j) {
+    std::ofstream f(p);
+    f << j.dump(2) << "\n";
+    if (!f) throw IoError(p, "cannot write");
+}
+}  // namespace
+
+SessionProcessingResult processSession(const SessionProcessing& job) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::create_directories(job.out, ec);
+    if (ec) throw IoError(job.out, "cannot create the output folder: " + ec.message());
+    const auto t0 = std::chrono::steady_clock::now();
+    proc::SessionInfo info;
+    bool stored = false;
+    const PointCloud board = proc::sessionBoardPoints(job.session, {}, &info, &stored);
+    const double tPoints = since(t0);
+    if (job.onPoints) job.onPoints(info, board, stored);
+
+    const proc::GroupingResult groups = proc::groupArtifacts(board, job.grouping);
+    writeJsonFile(job.out / "groups.json", groupingJson(groups));
+    if (job.onGroups) job.onGroups(groups);
+
+    SessionProcessingResult result;
+    result.report = proc::processGroups(board, groups, job.pipeline, [&](proc::ArtifactOutput& a) {
+        writeArtifact(job.out, a);
+        if (job.onArtifact) job.onArtifact(a);
+    });
+    const auto& rep = result.report;
+    result.summary = {{"session", job.session.string()},
+                      {"calibration", stored ? "calibration.json" : "factory"},
+                      {"profiles", info.profiles},
+                      {"complete", info.complete},
+                      {"points", board.size()},
+                      {"artifacts", rep.artifacts.size()},
+                      {"failed", rep.failed},
+                      {"seconds", {{"points", tPoints},
+                                   {"grouping", groups.seconds},
+                                   {"pipeline_wall", rep.wallSeconds},
+                                   {"stages", stageSecondsJson(rep.seconds)},
+                                   {"total", since(t0)}}}};
+    writeJsonFile(job.out / "summary.json", result.summary);
+    result.summary["grouping"] = groupingJson(groups);
+    nlohmann::json arts = nlohmann::json::array();
+    for (const auto& r : rep.artifacts) arts.push_back(artifactJson(r));
+    result.summary["artifact_records"] = std::move(arts);
+    return result;
+}
+
+}  // namespace lithoscan::cli
