@@ -72,10 +72,13 @@ void splitSlice(std::vector<SlicePoint>& slice, float spacing, const LayerSlicin
     }
     // Margin angle at both ends.
     float deg = 0.f;
-    const float radius = o.marginProbeFactor * spacing;
     // Only slices much wider than the probe: across a narrow slice (the rounded end of an
-    // artifact) the probe would take the whole section for a sharp corner.
-    if (measureEnds && m >= 12 && slice.back().s - slice.front().s > 4.f * radius) {
+    // artifact) the probe would take the whole section for a sharp corner. A coarse scan of a
+    // narrow blade (a 12 mm knife at 0.45 mm) has no slice four probes wide: there the probe
+    // shrinks with the slice, down to a few spacings, so that its margins are still measured.
+    const float width = slice.back().s - slice.front().s;
+    const float radius = std::min(o.marginProbeFactor * spacing, width / 4.f);
+    if (measureEnds && m >= 12 && radius >= 3.f * spacing) {
         if (endAngle(slice, layer, slice.front(), radius, deg)) ends[0] = deg;
         if (endAngle(slice, layer, slice.back(), radius, deg)) ends[1] = deg;
     }

@@ -1,2 +1,3 @@
 lithoscan_unit_test(test_reconstruction SOURCES test_reconstruct_shapes.cpp LIBS lithoscan_reconstruction)
 lithoscan_unit_test(test_reconstruction_tools SOURCES test_reconstruct_tools.cpp LIBS lithoscan_reconstruction lithoscan_synthetic)
+lithoscan_unit_test(test_reconstruction_coarse SOURCES test_layer_decision.cpp LIBS lithoscan_reconstruction lithoscan_synthetic)
