@@ -2,17 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <csignal>
 #include <cstdlib>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
-#include <thread>
-
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "acquisition/scan_session.h"
 #include "base/error.h"
@@ -31,62 +24,23 @@ fs::path findSimulator() {
     return fs::exists(sim) ? sim : fs::path();
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream f(p);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
 }  // namespace
 
-SimulatedGantry::SimulatedGantry(const fs::path& workDir, const std::string& name, std::vector<std::string> args)
-    : motion_(workDir / ("." + name + "-motion")), sensors_(workDir / ("." + name + "-sensors")), log_(workDir / (name + "-sim.log")) {
+std::vector<std::string> SimulatedGantry::argv(std::vector<std::string> args, const fs::path& motion, const fs::path& sensors) {
     const fs::path sim = findSimulator();
     if (sim.empty())
         throw Error("lithoscan-gantry-sim is neither next to lithoscan-cli nor named by LITHOSCAN_GANTRY_SIM: build it "
                     "(make run builds both)");
-    std::error_code ec;
-    fs::remove(log_, ec);  // an earlier simulator's "ready" must not count
-    args.insert(args.begin(), {sim.string(), "--motion-link", motion_.string(), "--sensors-link", sensors_.string()});
-    pid_ = ::fork();
-    if (pid_ < 0) throw Error("cannot start the gantry simulator (fork failed)");
-    if (pid_ == 0) {
-        const int fd = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) {
-            ::dup2(fd, 1);
-            ::dup2(fd, 2);
-        }
-        std::vector<char*> argv;
-        for (auto& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
+    args.insert(args.begin(), {sim.string(), "--motion-link", motion.string(), "--sensors-link", sensors.string()});
+    return args;
+}
+
+SimulatedGantry::SimulatedGantry(const fs::path& workDir, const std::string& name, std::vector<std::string> args)
+    : motion_(workDir / ("." + name + "-motion")),
+      sensors_(workDir / ("." + name + "-sensors")),
+      child_(argv(std::move(args), motion_, sensors_), workDir / (name + "-sim.log")) {
     // The simulator builds its scene before the links appear; it says "ready" then.
-    for (int i = 0; slurp(log_).find("ready") == std::string::npos; ++i) {
-        if (i > 1200 || exited()) throw Error("the gantry simulator did not start: " + slurp(log_));
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-}
-
-SimulatedGantry::~SimulatedGantry() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 100; ++i) {
-        if (::waitpid(pid_, &status, WNOHANG) == pid_) return;
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, &status, 0);
-}
-
-bool SimulatedGantry::exited() {
-    int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) != pid_) return false;
-    pid_ = -1;
-    return true;
+    if (!child_.waitForLog("ready", 60)) throw Error("the gantry simulator did not start: " + child_.log());
 }
 
 PointCloud scanOnGantry(const SimulatedGantry& gantry, const acq::ScanRegion& region, double pitch, const fs::path& sessionDir,

@@ -7,32 +7,29 @@
 #include <string>
 #include <vector>
 
-#include <sys/types.h>
-
 #include "acquisition/scan_plan.h"
+#include "base/child_process.h"
 #include "geometry/point_cloud.h"
 #include "synthetic/board_scene.h"
 
 namespace lithoscan::cli {
 
 // The simulator, started with `args` (its two pty links and its log in `workDir`, named after
-// `name`), stopped (SIGTERM, then SIGKILL) when this goes away. Throws Error when
+// `name`), stopped when this goes away. Throws Error when
 // lithoscan-gantry-sim is neither beside lithoscan-cli nor in LITHOSCAN_GANTRY_SIM, or when it
 // does not come up.
 class SimulatedGantry {
 public:
     SimulatedGantry(const std::filesystem::path& workDir, const std::string& name, std::vector<std::string> args);
-    ~SimulatedGantry();
-    SimulatedGantry(const SimulatedGantry&) = delete;
-    SimulatedGantry& operator=(const SimulatedGantry&) = delete;
 
     std::string motion() const { return motion_.string(); }
     std::string sensors() const { return sensors_.string(); }
 
 private:
-    bool exited();
-    std::filesystem::path motion_, sensors_, log_;
-    pid_t pid_ = -1;
+    static std::vector<std::string> argv(std::vector<std::string> args, const std::filesystem::path& motion,
+                                         const std::filesystem::path& sensors);
+    std::filesystem::path motion_, sensors_;
+    ChildProcess child_;
 };
 
 // Scans `region` at `pitch` (mm) into the session folder `sessionDir` (replacing an earlier one),

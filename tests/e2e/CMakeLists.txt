@@ -5,7 +5,7 @@
 function(lithoscan_e2e_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} lithoscan_base nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE LITHOSCAN_CLI="$<TARGET_FILE:lithoscan-cli>"
                              LITHOSCAN_GANTRY_SIM="$<TARGET_FILE:lithoscan-gantry-sim>")

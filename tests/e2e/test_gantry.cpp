@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <fcntl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <cstdio>
 #include <random>
 #include <thread>
