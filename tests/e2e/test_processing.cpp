@@ -15,6 +15,7 @@
 
 #include "acquisition/head_model.h"
 #include "e2e/run_command.h"
+#include "geometry/knn_index.h"
 #include "e2e/sim_process.h"
 #include "io/mesh_io.h"
 #include "mesh/surface_distance.h"
@@ -164,5 +165,24 @@ TEST(ProcessingE2E, ABoardScannedAndProcessed) {
                     cmp.p95Distance, cmp.maxDistance);
         EXPECT_LT(after, before);
         EXPECT_LE(cmp.p95Distance, 0.5);  // one spacing (the scan's 0.5 mm pitch)
+
+        // No double layers: the merged cloud's spacing is a single head's (within 10 %), and
+        // hardly any point has a twin closer than a quarter of it (the strips that two scan
+        // lines share, or two heads' views of one place, would).
+        const PointCloud merged = readPointCloud(out / (std::string(stem) + ".ply"));
+        std::vector<Eigen::Vector3f> keyHead, all;
+        for (std::size_t i = 0; i < merged.size(); ++i) {
+            all.push_back(merged.position(i));
+            if (merged.head(i) == Head::A) keyHead.push_back(merged.position(i));
+        }
+        const NeighborTable nAll = KnnIndex(std::span<const Eigen::Vector3f>(all)).allNeighbors(1);
+        const double spacingAll = meanSpacing(nAll);
+        const double spacingKey = meanSpacing(KnnIndex(std::span<const Eigen::Vector3f>(keyHead)).allNeighbors(1));
+        std::size_t twins = 0;
+        for (std::size_t i = 0; i < all.size(); ++i)
+            twins += std::sqrt(nAll.squaredDistances(i)[0]) < 0.25 * spacingKey ? 1 : 0;
+        std::printf("  spacing merged %.3f mm, head A %.3f mm; %zu of %zu points with a twin\n", spacingAll, spacingKey, twins, all.size());
+        EXPECT_NEAR(spacingAll / spacingKey, 1.0, 0.1);
+        EXPECT_LT(twins, all.size() / 100);
     }
 }
