@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
             return std::strcmp(argv[i], "--help") == 0 ? 0 : 2;
         }
     }
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // a long run shows where it is
     std::printf("board pipeline: %d artifacts at ~%.0f merged points each, %d threads\n", artifacts, points,
                 tbb::info::default_concurrency());
     const auto t0 = Clock::now();
@@ -90,6 +91,8 @@ int main(int argc, char** argv) {
             parts[i - b] = synth::sampleHeads(tool.mesh, ho);
         });
         for (auto& p : parts) board.append(p);
+        if (e % 50 < batch && e != scene.artifacts.size())
+            std::printf("  ... %zu of %zu artifacts sampled, %.0f s\n", e, scene.artifacts.size(), since(t));
     }
     const double tSample = since(t);
     std::printf("  scene %.1f s, head clouds %.1f s: %zu points (%.0f per artifact), peak %.2f GB so far\n", tScene, tSample, board.size(),
