@@ -52,5 +52,5 @@ endif()
 # Whole-board pipeline (issue 6): N artifacts at ~150k merged points; time and peak memory
 # against 600 s and 4 GB.
 add_executable(bench_board_pipeline bench_board_pipeline.cpp)
-target_link_libraries(bench_board_pipeline PRIVATE lithoscan_processing lithoscan_synthetic TBB::tbb)
+target_link_libraries(bench_board_pipeline PRIVATE lithoscan_processing lithoscan_synthetic lithoscan_io TBB::tbb)
 lithoscan_warnings(bench_board_pipeline)

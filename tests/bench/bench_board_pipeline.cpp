@@ -5,7 +5,11 @@
 // per-stage times, the total, the peak resident memory and their ratios to the anchors of
 // issue 6: 600 s and 4 GB on the 2-core machine. Never pass/fail.
 //
-//   bench_board_pipeline [--artifacts N] [--points P] [--seed S]
+//   bench_board_pipeline [--artifacts N] [--points P] [--seed S] [--save-slow DIR]
+//
+// The five slowest artifacts are listed with their stage times; --save-slow writes their
+// merged clouds (artifact frame, head ids) into DIR, to be run again through reconstruct and
+// fill-holes on their own.
 #include <sys/resource.h>
 
 #include <chrono>
@@ -14,11 +18,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <algorithm>
 #include <vector>
 
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 
+#include "io/mesh_io.h"
 #include "processing/grouping.h"
 #include "processing/pipeline.h"
 #include "synthetic/board_scene.h"
@@ -50,13 +56,15 @@ int main(int argc, char** argv) {
     int artifacts = 300;
     double points = 150000;
     std::uint64_t seed = 1;
+    std::string saveSlow;
     for (int i = 1; i < argc; i += 2) {
         const bool hasValue = i + 1 < argc;
         if (hasValue && !std::strcmp(argv[i], "--artifacts")) artifacts = std::atoi(argv[i + 1]);
         else if (hasValue && !std::strcmp(argv[i], "--points")) points = std::atof(argv[i + 1]);
         else if (hasValue && !std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
+        else if (hasValue && !std::strcmp(argv[i], "--save-slow")) saveSlow = argv[i + 1];
         else {
-            std::fprintf(stderr, "usage: bench_board_pipeline [--artifacts N (300)] [--points P (150000)] [--seed S (1)]\n");
+            std::fprintf(stderr, "usage: bench_board_pipeline [--artifacts N (300)] [--points P (150000)] [--seed S (1)] [--save-slow DIR]\n");
             return std::strcmp(argv[i], "--help") == 0 ? 0 : 2;
         }
     }
@@ -103,9 +111,21 @@ int main(int argc, char** argv) {
     std::printf("  grouping %.1f s: %zu groups of %zu artifacts, %zu flagged\n", groups.seconds, groups.groups.size(), scene.artifacts.size(),
                 static_cast<std::size_t>(std::count_if(groups.groups.begin(), groups.groups.end(), [](const auto& g) { return g.flagged(); })));
     std::size_t merged = 0, triangles = 0;
+    constexpr std::size_t kSlowest = 5;
+    std::vector<std::pair<double, PointCloud>> slowest;  // the slowest artifacts' merged clouds, slowest first
     const proc::PipelineReport rep = proc::processGroups(board, groups, {}, [&](proc::ArtifactOutput& a) {
         merged += a.record.merge.pointsAfter;
         triangles += a.record.triangles;
+        const double sec = a.record.seconds.total();
+        if (a.record.seconds.total() > 10.0)
+            std::printf("  ... artifact %d took %.1f s (reconstruct %.1f, fill holes %.1f)\n", a.record.group, sec,
+                        a.record.seconds.reconstruct, a.record.seconds.fillHoles);
+        if (!saveSlow.empty() && (slowest.size() < kSlowest || sec > slowest.back().first)) {
+            a.merged.dropNormals();
+            slowest.emplace_back(sec, std::move(a.merged));
+            std::sort(slowest.begin(), slowest.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+            if (slowest.size() > kSlowest) slowest.pop_back();
+        }
     });
     const double tTotal = since(tProc);
     const auto& s = rep.seconds;
@@ -114,6 +134,20 @@ int main(int argc, char** argv) {
                 static_cast<double>(triangles) / std::max<std::size_t>(1, rep.artifacts.size()));
     std::printf("  stage seconds summed over artifacts: select %.1f, merge %.1f, registration %.1f, reconstruct %.1f, fill holes %.1f\n",
                 s.select, s.merge, s.registration, s.reconstruct, s.fillHoles);
+    std::vector<const proc::ArtifactRecord*> byTime;
+    for (const auto& r : rep.artifacts) byTime.push_back(&r);
+    std::sort(byTime.begin(), byTime.end(), [](auto* x, auto* y) { return x->seconds.total() > y->seconds.total(); });
+    std::printf("  slowest artifacts (s: merge, reconstruct, fill holes; merged points, holes filled/found):\n");
+    for (std::size_t i = 0; i < std::min<std::size_t>(kSlowest, byTime.size()); ++i) {
+        const auto& r = *byTime[i];
+        std::printf("    group %3d: %.2f s (%.2f, %.2f, %.2f); %zu points, %zu/%zu holes\n", r.group, r.seconds.total(), r.seconds.merge,
+                    r.seconds.reconstruct, r.seconds.fillHoles, r.merge.pointsAfter, r.holesFilled, r.holesFound);
+    }
+    for (std::size_t i = 0; i < slowest.size(); ++i) {
+        const std::string path = saveSlow + "/slow-" + std::to_string(i) + ".ply";
+        writePointCloud(path, slowest[i].second);
+        std::printf("    wrote %s (%.2f s)\n", path.c_str(), slowest[i].first);
+    }
     const double peak = peakGb();
     std::printf("  processing (grouping + pipeline) %.1f s = %.3f of 600 s; peak RSS %.2f GB = %.3f of 4 GB\n", tTotal, tTotal / 600.0, peak,
                 peak / 4.0);
