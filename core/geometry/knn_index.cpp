@@ -101,6 +101,30 @@ Neighbor KnnIndex::nearest(const Eigen::Vector3f& q) const {
 
 float KnnIndex::nearestDistance(const Eigen::Vector3f& q) const { return std::sqrt(nearest(q).squaredDistance); }
 
+namespace {
+// A nanoflann result set that only asks "is anything within r (inclusive)": the search is pruned at r and
+// ends at the first point inside.
+struct AnyWithin {
+    using DistanceType = float;
+    using IndexType = std::uint32_t;
+    float r2;
+    bool found = false;
+    bool full() const { return true; }
+    bool addPoint(float d2, std::uint32_t) {
+        if (d2 <= r2) found = true;
+        return !found;
+    }
+    float worstDist() const { return r2; }
+};
+}  // namespace
+
+bool KnnIndex::anyWithin(const Eigen::Vector3f& q, float r) const {
+    if (size() == 0) return false;
+    AnyWithin result{r * r};
+    impl_->tree.findNeighbors(result, q.data(), nanoflann::SearchParams());
+    return result.found;
+}
+
 NeighborTable KnnIndex::allNeighbors(std::size_t k, const Progress& progress) const {
     NeighborTable table;
     const std::size_t n = size();

@@ -58,6 +58,9 @@ public:
     // Index of and distance to the nearest point; the index is UINT32_MAX for an empty index.
     Neighbor nearest(const Eigen::Vector3f& q) const;
     float nearestDistance(const Eigen::Vector3f& q) const;
+    // Whether some point lies within r of q (distance <= r): the search stops at the first one found, so
+    // this is cheaper than nearest() where the answer is mostly yes (the merging rule).
+    bool anyWithin(const Eigen::Vector3f& q, float r) const;
 
     // k neighbours of every indexed point, in parallel; the point itself is left out, so each
     // row holds its k nearest other points. k is clamped to size() - 1.

@@ -63,7 +63,7 @@ PointCloud mergeHeads(const PointCloud& cloud, const MergeOptions& options, Merg
             const float threshold = static_cast<float>(r.threshold);
             tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pts.size(), 4096), [&](const auto& range) {
                 for (std::size_t j = range.begin(); j != range.end(); ++j)
-                    add[j] = index.nearestDistance(cloud.position(pts[j])) > threshold ? 1 : 0;
+                    add[j] = index.anyWithin(cloud.position(pts[j]), threshold) ? 0 : 1;
             });
         }
         for (std::size_t j = 0; j < pts.size(); ++j)
