@@ -41,6 +41,7 @@ inline nlohmann::json fillReportToJson(const HoleFillingReport& r) {
         {"holes_filled", r.holesFilled},
         {"holes_too_large", r.holesTooLarge},
         {"holes_left_open", r.holesLeftOpen},
+        {"nested_loops", r.nestedLoops},
         {"new_points", r.newPoints},
         {"new_triangles", r.newTriangles},
         {"seconds", r.seconds},

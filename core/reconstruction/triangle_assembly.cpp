@@ -114,6 +114,13 @@ void TriangleAssembly::insert(const Triangle& t) {
     for (std::uint32_t v : t) vertexFaces_[v].push_back(id);
 }
 
+void TriangleAssembly::addFixedFaces(std::span<const Triangle> faces) {
+    ++pass_;
+    faces_.reserve(faces_.size() + faces.size());
+    facePass_.reserve(faces_.size() + faces.size());
+    for (const Triangle& t : faces) insert(sorted(t[0], t[1], t[2]));
+}
+
 void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uint32_t> toGlobal,
                                std::span<const float> maxEdge, std::span<const std::uint8_t> shared) {
     ++pass_;

@@ -33,6 +33,11 @@ public:
     void addPass(const LocalRings& rings, std::span<const std::uint32_t> toGlobal, std::span<const float> maxEdge,
                  std::span<const std::uint8_t> shared = {});
 
+    // Faces that are there already (hole filling: the mesh about a hole), taken as they are,
+    // without votes or tests, before any pass; later passes must fit against them. Not used by
+    // the reconstruction.
+    void addFixedFaces(std::span<const Triangle> faces);
+
     // Sets the normal about which a vertex's sectors are measured in the coming pass.
     void setFrameNormal(std::uint32_t v, const Eigen::Vector3f& n) { frame_[v] = n; }
     const Eigen::Vector3f& frameNormal(std::uint32_t v) const { return frame_[v]; }

@@ -1,26 +1,99 @@
 #include "repair/fill_holes.h"
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
+#include <numeric>
+
+#include <Eigen/Geometry>
 
 #include <tbb/parallel_for.h>
 
 #include "repair/hole_detection.h"
+#include "repair/vertex_coupling.h"
 
 namespace lithoscan {
+namespace {
+
+// Loops that lie inside another loop or have one inside them: the border of a hole and that
+// of an island of faces within it. Loop b is inside loop a when b's vertices project inside
+// a's border in a's least-squares plane, lie within a's diameter of that plane, and b borders
+// another connected part of the surface than a (an island is cut off from what surrounds the
+// hole; a small hole on the top face is not an island of the unscanned underside's hole,
+// though it may project inside it).
+std::vector<std::uint8_t> nestedLoops(const IndexedMesh& mesh, const std::vector<Hole>& holes) {
+    const std::size_t n = holes.size();
+    std::vector<std::uint8_t> nested(n, 0);
+    std::vector<std::pair<std::size_t, std::size_t>> candidates;
+    std::vector<Eigen::AlignedBox3f> box(n);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t v : holes[i].loop) box[i].extend(mesh.vertices.position(v));
+    for (std::size_t a = 0; a < n; ++a) {
+        std::vector<Eigen::Vector3f> pos;
+        std::vector<Eigen::Vector2f> poly;
+        FittedPlane plane;
+        for (std::size_t b = 0; b < n; ++b) {
+            // A loop inside another on a curved face may stand above its box: half a diameter of slack.
+            const Eigen::AlignedBox3f reach(box[a].min() - Eigen::Vector3f::Constant(0.5f * float(holes[a].diameter)),
+                                            box[a].max() + Eigen::Vector3f::Constant(0.5f * float(holes[a].diameter)));
+            if (a == b || !reach.contains(box[b])) continue;
+            if (poly.empty()) {
+                for (std::uint32_t v : holes[a].loop) pos.push_back(mesh.vertices.position(v));
+                plane = fitPlane(pos);
+                for (const auto& p : pos) poly.push_back(plane.project(p));
+            }
+            auto inside = [&](const Eigen::Vector3f& p) {  // even-odd rule
+                if (std::abs((p - plane.centre).dot(plane.normal)) > holes[a].diameter) return false;
+                const Eigen::Vector2f q = plane.project(p);
+                bool in = false;
+                for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+                    if ((poly[i].y() > q.y()) != (poly[j].y() > q.y()) &&
+                        q.x() < poly[j].x() + (q.y() - poly[j].y()) / (poly[i].y() - poly[j].y()) * (poly[i].x() - poly[j].x()))
+                        in = !in;
+                return in;
+            };
+            // Every vertex of b: a loop beside a, whose box a's box happens to contain, fails.
+            if (std::all_of(holes[b].loop.begin(), holes[b].loop.end(),
+                            [&](std::uint32_t v) { return inside(mesh.vertices.position(v)); }))
+                candidates.emplace_back(a, b);
+        }
+    }
+    if (candidates.empty()) return nested;  // the usual case: no pass over the whole mesh
+    std::vector<std::uint32_t> parent(mesh.vertices.size());
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](std::uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    for (const Triangle& t : mesh.triangles) {
+        parent[find(t[0])] = find(t[1]);
+        parent[find(t[1])] = find(t[2]);
+    }
+    for (const auto& [a, b] : candidates)
+        if (find(holes[a].loop[0]) != find(holes[b].loop[0])) nested[a] = nested[b] = 1;
+    return nested;
+}
+
+}  // namespace
 
 HoleFillingReport fillHoles(IndexedMesh& mesh, const HoleFillingOptions& options, const Progress& progress) {
     const auto start = std::chrono::steady_clock::now();
     HoleFillingReport report;
     progress.report(0.0, "finding holes");
-    const VertexFaces around = vertexFaces(mesh);
+    const VertexFaces around = borderVertexFaces(mesh);
     const std::vector<Hole> holes = findHoles(mesh, around);
     report.holesFound = holes.size();
     std::vector<std::size_t> chosen;
+    std::vector<std::uint8_t> large(holes.size(), 0);
     for (std::size_t i = 0; i < holes.size(); ++i) {
         const bool tooMany = options.maxHoleEdges > 0 && holes[i].edges() > options.maxHoleEdges;
         const bool tooWide = options.maxHoleDiameter > 0 && holes[i].diameter > options.maxHoleDiameter;
-        if (tooMany || tooWide) ++report.holesTooLarge;
+        large[i] = tooMany || tooWide ? 1 : 0;
+    }
+    const std::vector<std::uint8_t> nested = nestedLoops(mesh, holes);
+    for (std::size_t i = 0; i < holes.size(); ++i) {
+        if (large[i]) ++report.holesTooLarge;
+        else if (nested[i]) ++report.nestedLoops;
         else chosen.push_back(i);
     }
     progress.throwIfCancelled();

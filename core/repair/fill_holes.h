@@ -35,13 +35,18 @@ struct HoleFillingReport {
     std::size_t holesFound = 0, holesFilled = 0;
     std::size_t holesTooLarge = 0;  // left open by the size limit
     std::size_t holesLeftOpen = 0;  // within the limit but not closed completely
+    // Border loops left open because one lies inside the other: a hole with an island of
+    // faces in it (the hole's outer border and the island's border, both counted). Filling
+    // each loop on its own would lay two patches over each other.
+    std::size_t nestedLoops = 0;
     std::size_t newPoints = 0, newTriangles = 0;
     double seconds = 0;
 };
 
 // Fills the holes of a mesh whose faces are consistently oriented (as reconstruction makes
 // them). New vertices are appended after the existing ones, new faces after the existing
-// faces; existing vertices, faces and labels are not changed. New faces are labelled
+// faces; existing vertices, faces and labels are not changed. A hole with an island inside is
+// left open (nestedLoops). New faces are labelled
 // kLabelFilled (a mesh without labels gets them, kLabelNone for its own faces). New vertices
 // get normals from their faces when the mesh has a normal channel. Throws Cancelled when the
 // progress' stop token asks for it (the mesh is then unchanged).

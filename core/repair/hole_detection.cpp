@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace lithoscan {
@@ -35,6 +36,61 @@ VertexFaces vertexFaces(const IndexedMesh& mesh) {
     return vf;
 }
 
+VertexFaces borderVertexFaces(const IndexedMesh& mesh) {
+    const std::size_t nv = mesh.vertices.size(), nf = mesh.triangles.size(), block = 65536;
+    const std::size_t blocks = (nf + block - 1) / block;
+    auto hash = [](std::uint64_t x) {  // splitmix64's finaliser: a bijection that mixes all bits
+        x += 0x9e3779b97f4a7c15ull;
+        x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+        x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+        return x ^ (x >> 31);
+    };
+    // Per thread sums (wrapping addition commutes: the same sums whatever the split).
+    tbb::enumerable_thread_specific<std::vector<std::uint64_t>> sums([nv] { return std::vector<std::uint64_t>(nv, 0); });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+        std::vector<std::uint64_t>& s = sums.local();
+        for (std::size_t f = r.begin() * block, end = std::min(nf, r.end() * block); f < end; ++f) {
+            const Triangle& t = mesh.triangles[f];
+            const std::uint64_t h0 = hash(t[0]), h1 = hash(t[1]), h2 = hash(t[2]);
+            s[t[0]] += h1 - h2;
+            s[t[1]] += h2 - h0;
+            s[t[2]] += h0 - h1;
+        }
+    });
+    std::vector<std::uint8_t> border(nv, 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 16384), [&](const auto& r) {
+        for (std::size_t v = r.begin(); v != r.end(); ++v) {
+            std::uint64_t total = 0;
+            for (const auto& s : sums) total += s[v];
+            border[v] = total != 0 ? 1 : 0;
+        }
+    });
+    sums.clear();
+    // The faces at those vertices, in ascending order (blocks found in parallel, joined in order).
+    std::vector<std::vector<std::uint32_t>> parts(blocks);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b)
+            for (std::size_t f = b * block, end = std::min(nf, (b + 1) * block); f < end; ++f) {
+                const Triangle& t = mesh.triangles[f];
+                if (border[t[0]] | border[t[1]] | border[t[2]]) parts[b].push_back(static_cast<std::uint32_t>(f));
+            }
+    });
+    std::vector<std::uint32_t> near;
+    for (const auto& p : parts) near.insert(near.end(), p.begin(), p.end());
+    VertexFaces vf;
+    vf.start.assign(nv + 1, 0);
+    for (std::uint32_t f : near)
+        for (std::uint32_t v : mesh.triangles[f])
+            if (border[v]) ++vf.start[v + 1];
+    for (std::size_t v = 0; v < nv; ++v) vf.start[v + 1] += vf.start[v];
+    vf.face.resize(vf.start[nv]);
+    std::vector<std::uint32_t> fill(vf.start.begin(), vf.start.end() - 1);
+    for (std::uint32_t f : near)
+        for (std::uint32_t v : mesh.triangles[f])
+            if (border[v]) vf.face[fill[v]++] = f;
+    return vf;
+}
+
 void measureLoop(std::span<const Eigen::Vector3f> p, Hole& h) {
     const std::size_t n = p.size();
     h.perimeter = 0;
@@ -60,22 +116,35 @@ void measureLoop(std::span<const Eigen::Vector3f> p, Hole& h) {
     h.diameter = std::sqrt(d2);
 }
 
-std::vector<Hole> findHoles(const IndexedMesh& mesh) { return findHoles(mesh, vertexFaces(mesh)); }
+std::vector<Hole> findHoles(const IndexedMesh& mesh) { return findHoles(mesh, borderVertexFaces(mesh)); }
 
 std::vector<Hole> findHoles(const IndexedMesh& mesh, const VertexFaces& around) {
     // Border half-edges: (b, a) for a face half-edge a -> b that no face runs the other way.
-    const std::size_t nf = mesh.triangles.size();
-    std::vector<std::vector<std::uint64_t>> parts((nf + 65535) / 65536);
+    // Each vertex a looks at its own faces only: a -> b has a twin when one of them runs
+    // b -> a, that is, has b just before a. In parallel blocks of vertices, joined in order.
+    const std::size_t nv = mesh.vertices.size(), block = 16384;
+    std::vector<std::vector<std::uint64_t>> parts((nv + block - 1) / block);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts.size(), 1), [&](const auto& r) {
+        std::vector<std::uint32_t> next, prev;
         for (std::size_t blk = r.begin(); blk != r.end(); ++blk)
-            for (std::size_t f = blk * 65536, end = std::min(nf, f + 65536); f < end; ++f) {
-                const Triangle& t = mesh.triangles[f];
-                for (int k = 0; k < 3; ++k) {
-                    const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-                    if (a == b) continue;
-                    if (faceWith(mesh, around, b, a) < 0)
-                        parts[blk].push_back((static_cast<std::uint64_t>(b) << 32) | a);
+            for (auto a = static_cast<std::uint32_t>(blk * block), end = static_cast<std::uint32_t>(std::min(nv, (blk + 1) * block));
+                 a < end; ++a) {
+                const auto faces = around.of(a);
+                if (faces.empty()) continue;
+                next.clear();
+                prev.clear();
+                for (std::size_t i = 0; i < faces.size(); ++i) {
+                    if (i > 0 && faces[i] == faces[i - 1]) continue;  // a face with a twice: listed twice
+                    const Triangle& t = mesh.triangles[faces[i]];
+                    for (int k = 0; k < 3; ++k)
+                        if (t[k] == a) {
+                            next.push_back(t[(k + 1) % 3]);
+                            prev.push_back(t[(k + 2) % 3]);
+                        }
                 }
+                for (std::uint32_t b : next)
+                    if (b != a && std::find(prev.begin(), prev.end(), b) == prev.end())
+                        parts[blk].push_back((static_cast<std::uint64_t>(b) << 32) | a);
             }
     });
     std::vector<std::uint64_t> border;

@@ -25,6 +25,16 @@ struct VertexFaces {
 };
 VertexFaces vertexFaces(const IndexedMesh& mesh);
 
+// The same, but only for the vertices on a border (the ring of faces about every hole, all
+// that hole filling reads); other vertices list no faces. Much cheaper than the whole table on
+// a large mesh with small holes: the border vertices are found in one pass over the faces,
+// each vertex summing a 64-bit hash of the vertex after it in each of its faces and
+// subtracting that of the vertex before it. About a closed fan every neighbour comes once
+// after and once before, so the sum is zero; about a border it is zero only by a hash
+// collision (probability 2^-64 per vertex). Vertices with a nonzero sum (on a border, or where
+// the surface is not manifold) get their faces, and findHoles checks their edges exactly.
+VertexFaces borderVertexFaces(const IndexedMesh& mesh);
+
 struct Hole {
     // The border vertices in order. Every step loop[i] -> loop[i+1] (and back to loop[0]) is a
     // half-edge that no face runs while one face runs its reverse: a face filling the hole
@@ -40,7 +50,8 @@ struct Hole {
 // The boundary loops of a mesh whose faces are consistently oriented, in a deterministic order
 // (by their smallest half-edge). Where two loops touch at a vertex, or a loop touches itself,
 // the walk turns about the vertex through its faces, so each loop is one gap's border; a walk
-// that cannot be closed (faces that disagree on their orientation) is left out.
+// that cannot be closed (faces that disagree on their orientation) is left out. `around` may
+// be the whole table or borderVertexFaces.
 std::vector<Hole> findHoles(const IndexedMesh& mesh);
 std::vector<Hole> findHoles(const IndexedMesh& mesh, const VertexFaces& around);
 

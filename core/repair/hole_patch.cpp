@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <unordered_map>
 
@@ -9,6 +10,7 @@
 #include "geometry/knn_index.h"
 #include "reconstruction/local_delaunay.h"
 #include "reconstruction/triangle_assembly.h"
+#include "repair/hole_crease.h"
 #include "repair/smoothing.h"
 
 namespace lithoscan {
@@ -70,41 +72,60 @@ std::vector<Eigen::Vector3f> faceNormals(const Local& local) {
     return n;
 }
 
-// Pass 1 of the assembly: the existing faces, each proposed by all three of its vertices.
-void addExistingFaces(TriangleAssembly& assembly, const Local& local, std::span<const float> maxEdge) {
-    std::vector<std::uint32_t> passIndex(local.pts.size(), kNone), toLocal;
-    std::vector<std::vector<std::uint32_t>> fans;
-    for (const Triangle& t : local.faces)
-        for (std::uint32_t v : t)
-            if (passIndex[v] == kNone) {
-                passIndex[v] = static_cast<std::uint32_t>(toLocal.size());
-                toLocal.push_back(v);
-                fans.emplace_back();
+// The frames of a loop's vertices: the mean of the surface's normal at the vertex and the
+// normal of the patch-to-be beside it (the plane through the border's tangent and the way
+// into the hole, towards the new points nearby). Where the border runs along a sharp crease
+// (a hole that reaches the margin of a thin blade) the surface left at a border vertex is the
+// other face only, whose normal turns far from the patch: sectors measured about it would
+// make the patch's triangles there overlap the other face's, and the rings would leave the
+// strip along the crease open. The mean sees both sides unfolded; on a smooth border the two
+// normals agree and the frame is the surface's.
+void borderFrames(const Local& local, const std::vector<std::uint32_t>& loop, std::span<const Eigen::Vector3f> newPoints,
+                  float l, const FittedPlane& plane, std::vector<Eigen::Vector3f>& frames) {
+    const std::size_t m = loop.size();
+    std::vector<Eigen::Vector3f> pos(m);
+    for (std::size_t i = 0; i < m; ++i) pos[i] = local.pts[loop[i]];
+    std::unique_ptr<KnnIndex> near;
+    if (!newPoints.empty()) near = std::make_unique<KnnIndex>(newPoints);
+    std::vector<Neighbor> found;
+    for (std::size_t i = 0; i < m; ++i) {
+        const Eigen::Vector3f p = pos[i];
+        const Eigen::Vector3f t = (pos[(i + 1) % m] - pos[(i + m - 1) % m]).normalized();
+        Eigen::Vector3f inward = plane.centre - p;
+        if (near) {
+            near->radius(p, 2.5f * l, found);
+            if (!found.empty()) {
+                Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+                for (const Neighbor& nb : found) mean += newPoints[nb.index];
+                inward = mean / static_cast<float>(found.size()) - p;
             }
-    for (const Triangle& t : local.faces)
-        for (int k = 0; k < 3; ++k) {
-            auto& fan = fans[passIndex[t[k]]];
-            fan.push_back(passIndex[t[(k + 1) % 3]]);
-            fan.push_back(passIndex[t[(k + 2) % 3]]);
         }
-    LocalRings rings;
-    rings.offset.push_back(0);
-    for (const auto& fan : fans) {
-        for (std::size_t j = 0; j < fan.size(); ++j) {
-            rings.neighbor.push_back(fan[j]);
-            rings.sectorOpen.push_back(j % 2 == 1 ? 1 : 0);  // (v, x, y) proposed, (v, y, next) not
+        inward -= inward.dot(t) * t;
+        Eigen::Vector3f side = t.cross(inward);  // the patch's normal, oriented like the surroundings
+        Eigen::Vector3f& f = frames[loop[i]];
+        if (side.squaredNorm() == 0) {
+            if (f.squaredNorm() == 0) f = plane.normal;
+            continue;
         }
-        rings.offset.push_back(static_cast<std::uint32_t>(rings.neighbor.size()));
+        side.normalize();
+        const Eigen::Vector3f sum = f + side;
+        f = sum.squaredNorm() > 1e-6f ? sum.normalized() : side;
     }
-    assembly.addPass(rings, toLocal, maxEdge);
 }
 
 // The faces of the assembly that are new, turned to agree with the existing faces they join,
 // and without any that would give an edge a third face or run a half-edge twice.
 std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
-    std::unordered_map<std::uint64_t, std::uint32_t> existing;
-    existing.reserve(local.faces.size() * 2);
-    for (std::uint32_t f = 0; f < local.faces.size(); ++f) existing.emplace(tripleKey(local.faces[f]), f);
+    // Sorted keys and binary searches: these sets are small, and hashing them cost more than
+    // the triangulation.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> existing(local.faces.size());
+    for (std::uint32_t f = 0; f < local.faces.size(); ++f) existing[f] = {tripleKey(local.faces[f]), f};
+    std::sort(existing.begin(), existing.end());
+    auto existingFace = [&](const Triangle& t) -> std::int64_t {
+        const std::uint64_t k = tripleKey(t);
+        const auto it = std::lower_bound(existing.begin(), existing.end(), std::pair<std::uint64_t, std::uint32_t>{k, 0});
+        return it != existing.end() && it->first == k ? std::int64_t(it->second) : -1;
+    };
     // Components of the assembly's faces across edges of two faces.
     std::vector<std::uint32_t> parent(all.size());
     std::iota(parent.begin(), parent.end(), 0u);
@@ -112,45 +133,59 @@ std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
         while (parent[x] != x) x = parent[x] = parent[parent[x]];
         return x;
     };
-    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> edges;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;
+    edges.reserve(3 * all.size());
     for (std::uint32_t f = 0; f < all.size(); ++f)
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t a = all[f][k], b = all[f][(k + 1) % 3];
-            edges[edgeKey(std::min(a, b), std::max(a, b))].push_back(f);
+            edges.emplace_back(edgeKey(std::min(a, b), std::max(a, b)), f);
         }
-    for (const auto& [key, fs] : edges)
-        if (fs.size() == 2) parent[find(fs[0])] = find(fs[1]);
-    std::unordered_map<std::uint32_t, long> vote;  // per component: agreeing minus disagreeing old faces
+    std::sort(edges.begin(), edges.end());
+    for (std::size_t i = 0; i < edges.size();) {
+        std::size_t j = i + 1;
+        while (j < edges.size() && edges[j].first == edges[i].first) ++j;
+        if (j - i == 2) parent[find(edges[i].second)] = find(edges[i + 1].second);
+        i = j;
+    }
+    std::vector<long> vote(all.size(), 0);  // per component root: agreeing minus disagreeing old faces
+    std::vector<std::int64_t> old(all.size());
     for (std::uint32_t f = 0; f < all.size(); ++f) {
-        const auto it = existing.find(tripleKey(all[f]));
-        if (it == existing.end()) continue;
-        vote[find(f)] += sameTurn(all[f], local.faces[it->second]) ? 1 : -1;
+        old[f] = existingFace(all[f]);
+        if (old[f] >= 0) vote[find(f)] += sameTurn(all[f], local.faces[static_cast<std::size_t>(old[f])]) ? 1 : -1;
     }
     std::vector<Triangle> fresh;
     for (std::uint32_t f = 0; f < all.size(); ++f) {
-        if (existing.count(tripleKey(all[f]))) continue;
+        if (old[f] >= 0) continue;
         Triangle t = all[f];
         if (!local.fillable[t[0]] || !local.fillable[t[1]] || !local.fillable[t[2]]) continue;
-        const auto v = vote.find(find(f));
-        if (v == vote.end() || v->second == 0) continue;  // joins no existing face: an island
-        if (v->second < 0) std::swap(t[1], t[2]);
+        const long v = vote[find(f)];
+        if (v == 0) continue;  // joins no existing face: an island
+        if (v < 0) std::swap(t[1], t[2]);
         fresh.push_back(t);
     }
     // Half-edges and edges over the old faces and the new: drop new faces on a fault.
-    std::unordered_map<std::uint64_t, int> directed, undirected;
-    auto count = [&](const Triangle& t, int d) {
+    std::vector<std::uint64_t> directed, undirected;
+    directed.reserve(3 * (local.faces.size() + fresh.size()));
+    undirected.reserve(directed.capacity());
+    auto count = [&](const Triangle& t) {
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-            directed[edgeKey(a, b)] += d;
-            undirected[edgeKey(std::min(a, b), std::max(a, b))] += d;
+            directed.push_back(edgeKey(a, b));
+            undirected.push_back(edgeKey(std::min(a, b), std::max(a, b)));
         }
     };
-    for (const Triangle& t : local.faces) count(t, 1);
-    for (const Triangle& t : fresh) count(t, 1);
+    for (const Triangle& t : local.faces) count(t);
+    for (const Triangle& t : fresh) count(t);
+    std::sort(directed.begin(), directed.end());
+    std::sort(undirected.begin(), undirected.end());
+    auto times = [](const std::vector<std::uint64_t>& keys, std::uint64_t k) {
+        const auto [lo, hi] = std::equal_range(keys.begin(), keys.end(), k);
+        return hi - lo;
+    };
     auto faulty = [&](const Triangle& t) {
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-            if (a == b || directed[edgeKey(a, b)] > 1 || undirected[edgeKey(std::min(a, b), std::max(a, b))] > 2)
+            if (a == b || times(directed, edgeKey(a, b)) > 1 || times(undirected, edgeKey(std::min(a, b), std::max(a, b))) > 2)
                 return true;
         }
         return false;
@@ -185,8 +220,8 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
             c.meanEdgeLength = static_cast<float>(per / static_cast<double>(pos.size()));
         }
         const float l = c.meanEdgeLength;
+        borderFrames(local, loop, c.newPoints, l, plane, frames);
         for (std::uint32_t v : loop) {
-            if (frames[v].squaredNorm() == 0) frames[v] = plane.normal;
             if (inPatch[v]) continue;
             inPatch[v] = 1;
             patchPoints.push_back(v);
@@ -216,7 +251,7 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
     for (std::size_t i = 0; i < patchPoints.size(); ++i) maxEdge[patchPoints[i]] = 3.f * spacing[i];
 
     TriangleAssembly assembly(local.pts, frames);
-    addExistingFaces(assembly, local, maxEdge);
+    assembly.addFixedFaces(local.faces);
     if (!closeOnly && patchPoints.size() >= 4) {
         std::vector<Eigen::Vector3f> pts, normals;
         for (std::uint32_t v : patchPoints) {
@@ -250,28 +285,53 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
         return it->second;
     };
     for (std::uint32_t v : hole.loop) localOf(v, true);
-    // Two rings of faces around the border: the context the patch must fit against, and the
-    // fixed surroundings of fairing.
-    std::vector<std::uint32_t> ring1, ring2;
+    // The ring of faces about the border: the context the patch must fit against, and with the
+    // patch all that smoothing and fairing read (the neighbours of a new point are new points
+    // or border vertices, whose neighbours are the ring's).
+    std::vector<std::uint32_t> ring;
     for (std::uint32_t v : hole.loop)
-        for (std::uint32_t f : around.of(v)) ring1.push_back(f);
-    std::sort(ring1.begin(), ring1.end());
-    ring1.erase(std::unique(ring1.begin(), ring1.end()), ring1.end());
-    for (std::uint32_t f : ring1)
-        for (std::uint32_t v : mesh.triangles[f])
-            for (std::uint32_t g : around.of(v)) ring2.push_back(g);
-    std::sort(ring2.begin(), ring2.end());
-    ring2.erase(std::unique(ring2.begin(), ring2.end()), ring2.end());
-    for (std::uint32_t f : ring2) {
+        for (std::uint32_t f : around.of(v)) ring.push_back(f);
+    std::sort(ring.begin(), ring.end());
+    ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+    for (std::uint32_t f : ring) {
         const Triangle& t = mesh.triangles[f];
         local.faces.push_back({localOf(t[0], false), localOf(t[1], false), localOf(t[2], false)});
     }
     if (local.pts.size() >= (1u << 21)) throw InvalidArgument("hole filling: a hole with more than two million points");
     local.collar = local.faces.size();
 
+    // The first round's loop is the hole's own; across a sharp edge, the part of it on one
+    // face closed by the crease carried across (hole_crease.h): the part on the other face is
+    // then the next round's loop.
+    std::vector<std::uint32_t> first;
+    for (std::uint32_t v : hole.loop) first.push_back(toLocal.at(v));
+    std::vector<std::uint8_t> crease;
+    if (o.keepCreases) {
+        const std::vector<Eigen::Vector3f> normal = faceNormals(local);
+        std::vector<Eigen::Vector3f> pos, nrm;
+        for (std::uint32_t v : first) pos.push_back(local.pts[v]), nrm.push_back(normal[v]);
+        const CreaseSplit split = findCrease(pos, nrm, static_cast<float>(hole.meanEdgeLength));
+        if (split.found) {
+            const std::size_t m = first.size();
+            std::vector<std::uint32_t> side;  // from `to` over one face to `from`, then the crease back
+            for (std::size_t i = split.to;; i = (i + 1) % m) {
+                side.push_back(first[i]);
+                if (i == split.from) break;
+            }
+            crease.assign(local.pts.size(), 0);
+            for (const Eigen::Vector3f& p : split.points) {
+                side.push_back(local.add(p, kNone, true));
+                crease.push_back(1);
+            }
+            first = std::move(side);
+            ++out.creases;
+        }
+    }
     bool progressed = true;
     for (int round = 0; round < o.maxRounds && progressed; ++round) {
-        const auto loops = innerLoops(local);
+        std::vector<std::vector<std::uint32_t>> loops;
+        if (round == 0) loops.push_back(first);
+        else loops = innerLoops(local);
         if (loops.empty()) break;
         ++out.rounds;
         progressed = fillRound(local, loops, o, false) > 0;
@@ -280,7 +340,8 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     out.leftOpen = innerLoops(local).size();
 
     std::vector<std::uint8_t> free(local.pts.size(), 0);
-    for (std::size_t v = 0; v < local.pts.size(); ++v) free[v] = local.global[v] == kNone ? 1 : 0;
+    for (std::size_t v = 0; v < local.pts.size(); ++v)
+        free[v] = local.global[v] == kNone && (v >= crease.size() || !crease[v]) ? 1 : 0;
     laplacianSmooth(local.pts, local.faces, free, o.smoothingIterations);
     if (o.fair) fairBiLaplacian(local.pts, local.faces, free);
 

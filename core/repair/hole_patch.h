@@ -4,10 +4,10 @@
 // triangle_assembly.h), "repeatedly until all holes on the surface are filled", and the new
 // points are smoothed with the border fixed (smoothing.h).
 //
-// How the reconstruction is put to work on a hole: the faces around the hole (two rings of
-// them) go into the assembly first, as triangles proposed by all three of their vertices, so
-// the patch's triangles must fit against them exactly as reconstruction's triangles fit
-// against each other (each edge at most two faces, no overlapping sectors about a vertex).
+// How the reconstruction is put to work on a hole: the faces around the hole (the ring of
+// faces at its border vertices) go into the assembly first as fixed faces, so the patch's
+// triangles must fit against them exactly as reconstruction's triangles fit against each other
+// (each edge at most two faces, no overlapping sectors about a vertex).
 // Then the rings of the border and new points propose the patch. The frames are the
 // surface's own normals: area-weighted face normals at the border, and for a new point those
 // of the nearest border vertices, so a border that is not planar (a hole over a ridge or next
@@ -39,6 +39,7 @@ struct HolePatchOptions {
     std::size_t finalCloseUpTo = 400;  // after the rounds: minimum-area closing of gaps up to this
     int smoothingIterations = 3;     // Laplacian steps on the new points, border fixed (paper)
     bool fair = false;               // bi-Laplacian fairing against the surroundings (beyond the paper)
+    bool keepCreases = true;         // carry a sharp edge across the hole (hole_crease.h)
 };
 
 // Faces refer to mesh vertices by their index, and to new points as kNewVertex | i.
@@ -49,6 +50,7 @@ struct HolePatch {
     std::vector<Triangle> faces;  // oriented like the surroundings
     std::size_t rounds = 0;       // rounds of coupling and triangulation
     std::size_t leftOpen = 0;     // border loops still open inside the patch
+    std::size_t creases = 0;      // sharp edges carried across the hole
     bool closed() const noexcept { return leftOpen == 0; }
 };
 

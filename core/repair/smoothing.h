@@ -28,8 +28,8 @@ void laplacianSmooth(std::vector<Eigen::Vector3f>& points, std::span<const Trian
 
 // Places the free vertices where the graph bi-Laplacian (L = D - A, applied twice) vanishes,
 // the other vertices fixed. Every free vertex needs its neighbours' neighbourhoods complete
-// in `faces` (the surroundings two rings deep). Returns false and changes nothing when the
-// system cannot be solved (a free part that touches no fixed vertex).
+// in `faces` (for hole filling: the faces at the border vertices). Returns false and changes
+// nothing when the system cannot be solved (a free part that touches no fixed vertex).
 bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces,
                      std::span<const std::uint8_t> free);
 

@@ -10,7 +10,16 @@
 // the patches (faces labelled as filled) to the uncut ground truth. Each measurement runs in a
 // forked child (bench_support_child.h).
 //
-//   bench_hole_filling [--quick] [--markdown] [--no-cgal] [--timeout S]
+// Both sides are timed from the detection of the holes on, over the same holes: ours is
+// fillHoles from its start (the faces about the borders, the boundary loops, the patches, their
+// append to the mesh); CGAL's is extract_boundary_cycles and one triangulate_refine_and_fair_hole
+// per cycle, on a Surface_mesh built before the clock starts (its halfedge structure is CGAL's
+// input format, as the indexed mesh is ours). Every measurement is repeated (--repeat, each in
+// its own child, the three methods interleaved) and the best time is shown: the machine is
+// shared, and the best is the one least disturbed. Both run under the executables' memory
+// policy (base/allocator.h).
+//
+//   bench_hole_filling [--quick] [--markdown] [--no-cgal] [--repeat N] [--timeout S]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,6 +33,7 @@
 
 #include "bench_support_child.h"
 #include "bench_support_table.h"
+#include "base/allocator.h"
 #include "mesh/mesh_stats.h"
 #include "mesh/surface_distance.h"
 #include "repair/fill_holes.h"
@@ -109,7 +119,7 @@ Prepared prepare(const Case& c) {
 
 struct Figures {
     double seconds = 0;
-    std::size_t filled = 0, newPoints = 0, newTriangles = 0;
+    std::size_t holes = 0, filled = 0, newPoints = 0, newTriangles = 0;
     std::size_t boundaryLoops = 0, nonManifold = 0, inconsistent = 0, selfIntersections = 0, wrong = 0;
     double p95 = 0, max = 0;
 };
@@ -155,6 +165,7 @@ ChildResult<Figures> runOurs(const Prepared& p, bool fair, std::chrono::seconds 
             meter.stop();
             Figures f;
             f.seconds = r.seconds;
+            f.holes = r.holesFound;
             f.filled = r.holesFilled;
             f.newPoints = r.newPoints;
             f.newTriangles = r.newTriangles;
@@ -174,6 +185,7 @@ ChildResult<Figures> runCgal(const Prepared& p, std::chrono::seconds timeout) {
             meter.stop();
             Figures f;
             f.seconds = c.seconds;
+            f.holes = c.holes;
             f.filled = c.filled;
             f.newPoints = c.newPoints;
             f.newTriangles = c.newTriangles;
@@ -184,23 +196,25 @@ ChildResult<Figures> runCgal(const Prepared& p, std::chrono::seconds timeout) {
 }
 #endif
 
-std::string topo(const Figures& f) {
-    return format("%zu/%zu/%zu/%zu", f.boundaryLoops, f.nonManifold, f.inconsistent, f.selfIntersections);
-}
+std::string topo(const Figures& f) { return format("%zu/%zu/%zu", f.boundaryLoops, f.nonManifold, f.inconsistent); }
+
 std::string dist(const Figures& f) { return format("%.3f / %.3f", f.p95, f.max); }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+    configureProcessMemory(argv);
     bool quick = false, markdown = false, cgal = true;
     long timeout = 600;
+    int repeat = 5;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--quick")) quick = true;
         else if (!std::strcmp(argv[i], "--markdown")) markdown = true;
         else if (!std::strcmp(argv[i], "--no-cgal")) cgal = false;
         else if (!std::strcmp(argv[i], "--timeout") && i + 1 < argc) timeout = std::strtol(argv[++i], nullptr, 10);
+        else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
         else {
-            std::fprintf(stderr, "usage: bench_hole_filling [--quick] [--markdown] [--no-cgal] [--timeout S]\n");
+            std::fprintf(stderr, "usage: bench_hole_filling [--quick] [--markdown] [--no-cgal] [--repeat N] [--timeout S]\n");
             return 2;
         }
     }
@@ -217,32 +231,48 @@ int main(int argc, char** argv) {
         {"Fig. 12 scraper", synth::ToolType::Scraper, 63, 235991, 5, 1546, 9.66},
     };
     Table t("Hole filling: Lithoscan (vertex coupling) against CGAL triangulate_refine_and_fair_hole",
-            {{"mesh", true}, {"vertices"}, {"holes"}, {"new pts (ours)"}, {"new tris (ours)"}, {"ours s"},
-             {"ours+fair s"}, {"CGAL s"}, {"ratio fair/CGAL"}, {"new pts (CGAL)"}, {"open/nm/inc/si ours"}, {"open/nm/inc/si ours+fair"},
-             {"open/nm/inc/si CGAL"}, {"p95/max mm ours"}, {"p95/max mm ours+fair"}, {"p95/max mm CGAL"},
-             {"paper s"}, {"ratio ours/paper"}});
+            {{"mesh", true}, {"vertices"}, {"holes ours/CGAL"}, {"new pts (ours)"}, {"ours s"}, {"ours+fair s"}, {"CGAL s"},
+             {"ours/CGAL"}, {"ours+fair/CGAL"}, {"new pts (CGAL)"}, {"si ours"}, {"si ours+fair"}, {"si CGAL"},
+             {"open/nm/inc ours"}, {"open/nm/inc ours+fair"}, {"open/nm/inc CGAL"}, {"p95/max mm ours"},
+             {"p95/max mm ours+fair"}, {"p95/max mm CGAL"}, {"paper s"}, {"ours+fair/paper"}});
     const auto to = std::chrono::seconds(timeout);
     for (const Case& c : cases) {
         if (quick && c.points > 200000) continue;
         const Prepared p = prepare(c);
-        const auto ours = runOurs(p, false, to);
-        const auto fair = runOurs(p, true, to);
-        std::vector<std::string> row{c.label, withThousands(p.cut.vertices.size()), withThousands(p.holes)};
+        // Interleaved: run r of each method before run r + 1 of any.
+        ChildResult<Figures> ours, fair;
+#ifdef LITHOSCAN_WITH_CGAL
+        ChildResult<Figures> theirs;
+#endif
+        for (int r = 0; r < repeat; ++r) {
+            auto keep = [](ChildResult<Figures>& into, ChildResult<Figures> run, int i) {
+                if (i == 0 || !into.ok()) into = std::move(run);
+                else if (run.ok()) into.figures.seconds = std::min(into.figures.seconds, run.figures.seconds);
+            };
+            keep(ours, runOurs(p, false, to), r);
+            keep(fair, runOurs(p, true, to), r);
+#ifdef LITHOSCAN_WITH_CGAL
+            if (cgal) keep(theirs, runCgal(p, to), r);
+#endif
+        }
+        std::vector<std::string> row{c.label, withThousands(p.cut.vertices.size())};
         if (!ours.ok() || !fair.ok()) {
             row.push_back("failed: " + (ours.ok() ? fair.message : ours.message));
             t.addRow(row);
             continue;
         }
-        row.insert(row.end(), {withThousands(ours.figures.newPoints), withThousands(ours.figures.newTriangles),
-                               seconds(ours.figures.seconds), seconds(fair.figures.seconds)});
-        std::string cgalS = "-", ratio = "-", cgalPts = "-", cgalTopo = "-", cgalDist = "-";
+        std::string holes = withThousands(ours.figures.holes) + " / -", cgalS = "-", ratio = "-", ratioFair = "-",
+                    cgalPts = "-", cgalSi = "-", cgalTopo = "-", cgalDist = "-";
 #ifdef LITHOSCAN_WITH_CGAL
         if (cgal) {
-            const auto r = runCgal(p, to);
+            const auto& r = theirs;
             if (r.ok()) {
+                holes = withThousands(ours.figures.holes) + " / " + withThousands(r.figures.holes);
                 cgalS = seconds(r.figures.seconds);
-                ratio = format("%.3f", fair.figures.seconds / r.figures.seconds);
+                ratio = format("%.2f", ours.figures.seconds / r.figures.seconds);
+                ratioFair = format("%.2f", fair.figures.seconds / r.figures.seconds);
                 cgalPts = withThousands(r.figures.newPoints);
+                cgalSi = withThousands(r.figures.selfIntersections);
                 cgalTopo = topo(r.figures);
                 cgalDist = dist(r.figures);
             } else {
@@ -250,20 +280,27 @@ int main(int argc, char** argv) {
             }
         }
 #endif
-        row.insert(row.end(), {cgalS, ratio, cgalPts, topo(ours.figures), topo(fair.figures), cgalTopo, dist(ours.figures),
+        row.insert(row.end(), {holes, withThousands(ours.figures.newPoints), seconds(ours.figures.seconds),
+                               seconds(fair.figures.seconds), cgalS, ratio, ratioFair, cgalPts,
+                               withThousands(ours.figures.selfIntersections), withThousands(fair.figures.selfIntersections),
+                               cgalSi, topo(ours.figures), topo(fair.figures), cgalTopo, dist(ours.figures),
                                dist(fair.figures), cgalDist});
         if (c.paperSeconds > 0) {
             row.push_back(format("%.2f", c.paperSeconds));
-            row.push_back(format("%.4f", ours.figures.seconds / c.paperSeconds));
+            row.push_back(format("%.4f", fair.figures.seconds / c.paperSeconds));
         }
         t.addRow(row);
         std::fprintf(stderr, "done: %s\n", c.label.c_str());
     }
-    t.addNote("Times: wall seconds of the filling alone (ours: fillHoles; CGAL: its calls, one per border cycle), one run, "
-              "on a shared 2-core machine. Ratio fair/CGAL: ours with fairing over CGAL's refine-and-fair, the like-for-like pair.");
-    t.addNote("open/nm/inc/si: open boundary loops, non-manifold edges, inconsistent edges, self-intersecting face pairs "
-              "involving new faces, after filling. p95/max: distance of the patch (new faces' vertices and centres) to the "
-              "uncut ground truth, mm.");
+    t.addNote(format("Times: wall seconds from the detection of the holes on, best of %d runs each in its own child, the methods "
+                     "interleaved, on a shared 2-core machine. Ours: fillHoles from its start (faces about the borders, "
+                     "boundary loops, patches, appended to the mesh). CGAL: extract_boundary_cycles and "
+                     "triangulate_refine_and_fair_hole per cycle on a Surface_mesh built before the clock starts. Same holes "
+                     "(holes ours/CGAL). ours+fair/CGAL is the like-for-like pair.",
+                     repeat));
+    t.addNote("si: pairs of faces that intersect, at least one of them new. open/nm/inc: open boundary loops, non-manifold "
+              "edges, inconsistent edges after filling. p95/max: distance of the patch (new faces' vertices and centres) to "
+              "the uncut ground truth, mm.");
     t.addNote("Paper: Table 2 of the seed paper (Core i5-650, 3.2 GHz); rows 'Fig. N' have the paper's point counts and "
               "aim at its new point counts.");
     t.print(stdout, markdown);

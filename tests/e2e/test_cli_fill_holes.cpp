@@ -24,17 +24,21 @@ TEST(CliFillHoles, ClosesACubeAndKeepsTheLabels) {
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["holes_found"], 1);
     EXPECT_EQ(j["holes_filled"], 1);
-    EXPECT_EQ(j["new_points"], 0);  // four edges: no candidate point survives the sphere rule
-    EXPECT_EQ(j["new_triangles"], 2);
+    // Four edges of length 1: the couple across the diagonal gives one candidate, the face's
+    // centre, 0.71 from the corners, which the sphere rule (0.5) keeps; the patch is its fan.
+    EXPECT_EQ(j["new_points"], 1);
+    EXPECT_EQ(j["new_triangles"], 4);
+    EXPECT_EQ(j["nested_loops"], 0);
     EXPECT_GE(j["seconds"].get<double>(), 0.0);
     EXPECT_EQ(j["topology"]["boundary_loops"], 0);
     EXPECT_EQ(j["topology"]["inconsistent_edges"], 0);
     const IndexedMesh m = readMesh(out);
-    ASSERT_EQ(m.triangles.size(), 12u);
+    ASSERT_EQ(m.triangles.size(), 14u);
     ASSERT_TRUE(m.hasFaceLabels());
     for (std::size_t f = 0; f < 10; ++f) EXPECT_EQ(m.faceLabels[f], openCube().faceLabels[f]);
-    EXPECT_EQ(m.faceLabels[10], kLabelFilled);
-    EXPECT_EQ(m.faceLabels[11], kLabelFilled);
+    for (std::size_t f = 10; f < 14; ++f) EXPECT_EQ(m.faceLabels[f], kLabelFilled);
+    ASSERT_EQ(m.vertices.size(), 9u);
+    EXPECT_NEAR(m.vertices.position(8).x(), 1.f, 1e-6f);  // on the missing face's plane
     const MeshStats s = computeMeshStats(m);
     ASSERT_TRUE(s.volume.has_value());
     EXPECT_NEAR(*s.volume, 1.0, 1e-5);

@@ -32,7 +32,10 @@ struct Outcome {
 
 // Fills `mesh` and checks what every filling must give; returns the figures for the case's own
 // bounds.
-Outcome fillAndCheck(const ScannedTool& tool, IndexedMesh mesh, std::size_t expectHoles, HoleFillingOptions o = {}) {
+// `truth` is the ground truth, `uncut` the mesh before the holes were cut; edgeSlack as in
+// compareWithReference (a patch face at a sharp edge may lie nearer the other side's face).
+Outcome fillAndCheck(const IndexedMesh& truth, const IndexedMesh& uncut, IndexedMesh mesh, std::size_t expectHoles,
+                     HoleFillingOptions o = {}, float edgeSlack = 0.f) {
     Outcome out;
     EXPECT_EQ(findHoles(mesh).size(), expectHoles);
     const IndexedMesh before = mesh.clone();
@@ -56,13 +59,13 @@ Outcome fillAndCheck(const ScannedTool& tool, IndexedMesh mesh, std::size_t expe
     EXPECT_EQ(t.misorientedEdges, 0u);
     // Vertex fans: the border vertices' fans closed, no new fault (reconstruction leaves a few
     // vertices whose fans touch at the vertex, away from the holes).
-    EXPECT_LE(t.badVertexLinks, checkTopology(tool.mesh).badVertexLinks);
+    EXPECT_LE(t.badVertexLinks, checkTopology(uncut).badVertexLinks);
     EXPECT_EQ(t.isolatedVertices, 0u);
     EXPECT_EQ(t.degenerateFaces, 0u);
     const SelfIntersections si = findSelfIntersections(mesh, filledFaces(mesh));
     EXPECT_EQ(si.pairs, 0u) << "first pair " << (si.examples.empty() ? 0 : si.examples[0].first) << " "
                             << (si.examples.empty() ? 0 : si.examples[0].second);
-    out.patch = compareWithReference(filledPart(mesh), SurfaceDistance(tool.truth.mesh));
+    out.patch = compareWithReference(filledPart(mesh), SurfaceDistance(truth), edgeSlack);
     EXPECT_EQ(out.patch.wrongTriangles, 0u) << "patch faces facing inward";
     std::cout << "holes " << out.report.holesFound << " new points " << out.report.newPoints << " triangles "
               << out.report.newTriangles << " bad links " << t0.badVertexLinks << " -> " << t.badVertexLinks
@@ -70,6 +73,19 @@ Outcome fillAndCheck(const ScannedTool& tool, IndexedMesh mesh, std::size_t expe
               << out.patch.maxDistance << " fair " << o.fair << " s " << out.report.seconds << "\n";
     out.mesh = std::move(mesh);
     return out;
+}
+Outcome fillAndCheck(const ScannedTool& tool, IndexedMesh mesh, std::size_t expectHoles, HoleFillingOptions o = {},
+                     float edgeSlack = 0.f) {
+    return fillAndCheck(tool.truth.mesh, tool.mesh, std::move(mesh), expectHoles, o, edgeSlack);
+}
+
+// The sharpest sample of a tool's working edge.
+const synth::EdgeAngleSample& sharpestEdge(const synth::StoneTool& tool) {
+    const synth::EdgeAngleSample* edge = nullptr;
+    for (const auto& s : tool.margin)
+        if (s.sharp && s.workingEdge && (!edge || s.angleDeg < edge->angleDeg)) edge = &s;
+    EXPECT_NE(edge, nullptr);
+    return *edge;
 }
 
 const ScannedTool& arrowhead() {
@@ -133,11 +149,7 @@ TEST(FillHoles, NextToTheSharpMargin) {
     // crease on one side.
     const ScannedTool& tool = arrowhead();
     IndexedMesh mesh = tool.mesh.clone();
-    const synth::EdgeAngleSample* edge = nullptr;
-    for (const auto& s : tool.truth.margin)
-        if (s.sharp && s.workingEdge && (!edge || s.angleDeg < edge->angleDeg)) edge = &s;
-    ASSERT_NE(edge, nullptr);
-    const Eigen::Vector3f c = edge->position;
+    const Eigen::Vector3f c = sharpestEdge(tool.truth).position;
     // Top faces within 2.5 mm, but not the ones on the crease (within 0.3 mm of the margin height).
     ASSERT_GT(cutFaces(mesh,
                        [&](const IndexedMesh& m, std::size_t f) {
@@ -151,6 +163,109 @@ TEST(FillHoles, NextToTheSharpMargin) {
         const Outcome r = fillAndCheck(tool, mesh.clone(), 1, o);
         EXPECT_LE(r.patch.maxDistance, (fair ? 1 : 2) * kScanSpacing) << (fair ? "faired" : "smoothed");
     }
+}
+
+TEST(FillHoles, ReachingTheThinBladesMargin) {
+    // One face of a thin blade cut right up to the crease of its sharpest working edge (28
+    // degrees), the other face kept: the border runs along the margin, where the surface left
+    // at each border vertex is the other face, turned some 150 degrees from the patch. The
+    // rings once measured the patch's sectors about those vertices' own normals, so they left
+    // the strip along the crease open, and its closing folded onto the other face (6 and 9
+    // intersecting pairs here, 4 and 5 faces facing inward). On the ground-truth mesh itself,
+    // at the benchmark's resolution, where the margin is one exact crease.
+    synth::ToolOptions to;
+    to.type = synth::ToolType::Arrowhead;
+    to.length = 45;
+    to.targetEdge = 0.22;
+    const synth::StoneTool tool = synth::makeStoneTool(to);
+    const Eigen::Vector3f c = sharpestEdge(tool).position;
+    for (float side : {1.f, -1.f}) {
+        IndexedMesh mesh = tool.mesh.clone();
+        ASSERT_GT(cutFaces(mesh,
+                           [&](const IndexedMesh& m, std::size_t f) {
+                               return (centroid(m, f) - c).norm() < 3.f && side * normalOf(m, f).z() > 0.3f;
+                           }),
+                  300u);
+        for (bool fair : {false, true}) {
+            HoleFillingOptions o;
+            o.fair = fair;
+            const Outcome r = fillAndCheck(tool.mesh, tool.mesh, mesh.clone(), 1, o);
+            EXPECT_LE(r.patch.maxDistance, 0.1) << (fair ? "faired" : "smoothed") << " side " << side;
+        }
+    }
+}
+
+TEST(FillHoles, ReachingTheScannedMargin) {
+    // The same on a scan (0.2 mm, 0.02 mm noise): the top face cut up to the crease. A patch
+    // face on the crease may lie nearer the lower face than the upper within the noise, so
+    // faces are held against both sides within the noise.
+    const ScannedTool& tool = arrowhead();
+    IndexedMesh mesh = tool.mesh.clone();
+    const Eigen::Vector3f c = sharpestEdge(tool.truth).position;
+    ASSERT_GT(cutFaces(mesh,
+                       [&](const IndexedMesh& m, std::size_t f) {
+                           return (centroid(m, f) - c).norm() < 3.f && normalOf(m, f).z() > 0.3f;
+                       }),
+              200u);
+    for (bool fair : {false, true}) {
+        HoleFillingOptions o;
+        o.fair = fair;
+        const Outcome r = fillAndCheck(tool, mesh.clone(), 1, o, 0.02f);
+        EXPECT_LE(r.patch.maxDistance, (fair ? 1 : 2) * kScanSpacing) << (fair ? "faired" : "smoothed");
+    }
+}
+
+TEST(FillHoles, AcrossTheSharpEdge) {
+    // A ball of 1.5 mm cut out of the sharpest working edge of a thin blade, both faces and the
+    // crease between them: the border is one arc on each face. Coupled across, the patch was a
+    // flat cap over the edge that the rings could not close (17 intersecting pairs and 87
+    // faces facing inward on the knife); with the crease carried across (hole_crease.h) each
+    // face is patched on its own and the edge stays sharp. Ground-truth meshes at the
+    // benchmark's resolution.
+    for (const auto& [type, length] : {std::pair{synth::ToolType::Arrowhead, 45.0}, std::pair{synth::ToolType::Knife, 118.0}}) {
+        synth::ToolOptions to;
+        to.type = type;
+        to.length = length;
+        to.targetEdge = 0.22;
+        to.maxFaces = 100000000;
+        const synth::StoneTool tool = synth::makeStoneTool(to);
+        const Eigen::Vector3f c = sharpestEdge(tool).position;
+        IndexedMesh mesh = tool.mesh.clone();
+        ASSERT_GT(cutFaces(mesh, ball(c, 1.5f)), 100u);
+        for (bool fair : {false, true}) {
+            HoleFillingOptions o;
+            o.fair = fair;
+            // A patch face beside the carried crease may lie nearer the other face than its own
+            // within the curve's error: faces are held against both sides within 0.02 mm.
+            const Outcome r = fillAndCheck(tool.mesh, tool.mesh, mesh.clone(), 1, o, 0.02f);
+            EXPECT_LE(r.patch.maxDistance, 0.05) << (fair ? "faired" : "smoothed") << " length " << length;
+        }
+    }
+}
+
+TEST(FillHoles, AHoleWithAnIslandIsLeftOpenAndCounted) {
+    // A ring cut out of the top face leaves a disc of faces inside it: two border loops, one
+    // inside the other. Each filled on its own, the hole's patch would cover the disc and the
+    // disc's border would get a second patch over the first. Both stay open and are counted;
+    // a hole elsewhere is filled as usual.
+    const ScannedTool& tool = handaxe();
+    IndexedMesh mesh = tool.mesh.clone();
+    const Eigen::Vector3f c = nearestVertex(mesh, Eigen::Vector3f(-8, 0, 20));
+    const Eigen::Vector3f d = nearestVertex(mesh, Eigen::Vector3f(10, 0, 20));
+    cutFaces(mesh, [&](const IndexedMesh& m, std::size_t f) {
+        const float r = (centroid(m, f) - c).norm();
+        return (r > 1.2f && r < 3.f && normalOf(m, f).z() > 0.3f) || (centroid(m, f) - d).norm() < 1.5f;
+    });
+    ASSERT_EQ(findHoles(mesh).size(), 3u);
+    const std::size_t faces = mesh.triangles.size();
+    const HoleFillingReport r = fillHoles(mesh);
+    EXPECT_EQ(r.holesFound, 3u);
+    EXPECT_EQ(r.nestedLoops, 2u);
+    EXPECT_EQ(r.holesFilled, 1u);
+    EXPECT_EQ(r.holesLeftOpen, 0u);
+    EXPECT_EQ(findHoles(mesh).size(), 2u);  // the ring's two borders
+    EXPECT_EQ(findSelfIntersections(mesh, filledFaces(mesh)).pairs, 0u);
+    EXPECT_EQ(mesh.triangles.size(), faces + r.newTriangles);
 }
 
 TEST(FillHoles, LongThinHole) {
