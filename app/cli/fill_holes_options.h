@@ -42,6 +42,7 @@ inline nlohmann::json fillReportToJson(const HoleFillingReport& r) {
         {"holes_too_large", r.holesTooLarge},
         {"holes_left_open", r.holesLeftOpen},
         {"nested_loops", r.nestedLoops},
+        {"band_loops", r.bandLoops},
         {"new_points", r.newPoints},
         {"new_triangles", r.newTriangles},
         {"seconds", r.seconds},

@@ -9,6 +9,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "repair/hole_band.h"
 #include "repair/hole_detection.h"
 #include "repair/vertex_coupling.h"
 
@@ -21,7 +22,8 @@ namespace {
 // another connected part of the surface than a (an island is cut off from what surrounds the
 // hole; a small hole on the top face is not an island of the unscanned underside's hole,
 // though it may project inside it).
-std::vector<std::uint8_t> nestedLoops(const IndexedMesh& mesh, const std::vector<Hole>& holes) {
+std::vector<std::uint8_t> nestedLoops(const IndexedMesh& mesh, const std::vector<Hole>& holes,
+                                      const std::vector<std::uint8_t>& skip) {
     const std::size_t n = holes.size();
     std::vector<std::uint8_t> nested(n, 0);
     std::vector<std::pair<std::size_t, std::size_t>> candidates;
@@ -36,7 +38,7 @@ std::vector<std::uint8_t> nestedLoops(const IndexedMesh& mesh, const std::vector
             // A loop inside another on a curved face may stand above its box: half a diameter of slack.
             const Eigen::AlignedBox3f reach(box[a].min() - Eigen::Vector3f::Constant(0.5f * float(holes[a].diameter)),
                                             box[a].max() + Eigen::Vector3f::Constant(0.5f * float(holes[a].diameter)));
-            if (a == b || !reach.contains(box[b])) continue;
+            if (a == b || skip[a] || skip[b] || !reach.contains(box[b])) continue;
             if (poly.empty()) {
                 for (std::uint32_t v : holes[a].loop) pos.push_back(mesh.vertices.position(v));
                 plane = fitPlane(pos);
@@ -74,6 +76,44 @@ std::vector<std::uint8_t> nestedLoops(const IndexedMesh& mesh, const std::vector
     return nested;
 }
 
+// Pairs of loops that are the two borders of one band of missing surface (hole_band.h):
+// running side by side all along. The parts of the surface need not be separate: on the
+// board pipeline's knife the two faces still touch at a few vertices, which the loops share.
+// `skip`: loops not to pair (too large).
+std::vector<std::pair<std::size_t, std::size_t>> bandPairs(const IndexedMesh& mesh, const std::vector<Hole>& holes,
+                                                            const std::vector<std::uint8_t>& skip) {
+    const std::size_t n = holes.size();
+    const BandOptions bo;
+    std::vector<Eigen::AlignedBox3f> box(n);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t v : holes[i].loop) box[i].extend(mesh.vertices.position(v));
+    auto positions = [&](std::size_t i) {
+        std::vector<Eigen::Vector3f> p;
+        p.reserve(holes[i].loop.size());
+        for (std::uint32_t v : holes[i].loop) p.push_back(mesh.vertices.position(v));
+        return p;
+    };
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    for (std::size_t a = 0; a < n; ++a) {
+        if (skip[a]) continue;
+        for (std::size_t b = a + 1; b < n; ++b) {
+            if (skip[b]) continue;
+            // Side by side all along: each box within the other's, grown by the band's width.
+            const float w = bo.maxWidth * 0.5f * float(holes[a].meanEdgeLength + holes[b].meanEdgeLength);
+            const Eigen::Vector3f grow = Eigen::Vector3f::Constant(w);
+            if (!Eigen::AlignedBox3f(box[a].min() - grow, box[a].max() + grow).contains(box[b]) ||
+                !Eigen::AlignedBox3f(box[b].min() - grow, box[b].max() + grow).contains(box[a]))
+                continue;
+            const std::vector<Eigen::Vector3f> pa = positions(a), pb = positions(b);
+            if (!runSideBySide(pa, pb, float(holes[a].meanEdgeLength), float(holes[b].meanEdgeLength), holes[a].diameter,
+                               holes[b].diameter, bo))
+                continue;
+            pairs.emplace_back(a, b);
+        }
+    }
+    return pairs;
+}
+
 }  // namespace
 
 HoleFillingReport fillHoles(IndexedMesh& mesh, const HoleFillingOptions& options, const Progress& progress) {
@@ -90,9 +130,17 @@ HoleFillingReport fillHoles(IndexedMesh& mesh, const HoleFillingOptions& options
         const bool tooWide = options.maxHoleDiameter > 0 && holes[i].diameter > options.maxHoleDiameter;
         large[i] = tooMany || tooWide ? 1 : 0;
     }
-    const std::vector<std::uint8_t> nested = nestedLoops(mesh, holes);
+    // Loops of bands first (they may also project inside each other), then islands: both are
+    // left open.
+    const auto bands = bandPairs(mesh, holes, large);
+    std::vector<std::uint8_t> inBand(holes.size(), 0);
+    for (const auto& [a, b] : bands) inBand[a] = inBand[b] = 1;
+    std::vector<std::uint8_t> skipNested = large;
+    for (std::size_t i = 0; i < holes.size(); ++i) skipNested[i] |= inBand[i];
+    const std::vector<std::uint8_t> nested = nestedLoops(mesh, holes, skipNested);
     for (std::size_t i = 0; i < holes.size(); ++i) {
         if (large[i]) ++report.holesTooLarge;
+        else if (inBand[i]) ++report.bandLoops;
         else if (nested[i]) ++report.nestedLoops;
         else chosen.push_back(i);
     }

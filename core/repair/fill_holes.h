@@ -39,6 +39,11 @@ struct HoleFillingReport {
     // faces in it (the hole's outer border and the island's border, both counted). Filling
     // each loop on its own would lay two patches over each other.
     std::size_t nestedLoops = 0;
+    // Border loops left open because they run side by side with another loop all along, a
+    // few edge lengths apart: the two borders of one band of missing surface (a gap along a
+    // thin blade's margin between its upper and lower face: hole_band.h). Filling each loop
+    // on its own would lay a cap across the whole tool.
+    std::size_t bandLoops = 0;
     std::size_t newPoints = 0, newTriangles = 0;
     double seconds = 0;
 };
@@ -46,7 +51,8 @@ struct HoleFillingReport {
 // Fills the holes of a mesh whose faces are consistently oriented (as reconstruction makes
 // them). New vertices are appended after the existing ones, new faces after the existing
 // faces; existing vertices, faces and labels are not changed. A hole with an island inside is
-// left open (nestedLoops). New faces are labelled
+// left open (nestedLoops), and so are two loops that run side by side all along, the borders
+// of one band (bandLoops). New faces are labelled
 // kLabelFilled (a mesh without labels gets them, kLabelNone for its own faces). New vertices
 // get normals from their faces when the mesh has a normal channel. Throws Cancelled when the
 // progress' stop token asks for it (the mesh is then unchanged).

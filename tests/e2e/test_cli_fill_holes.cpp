@@ -29,6 +29,7 @@ TEST(CliFillHoles, ClosesACubeAndKeepsTheLabels) {
     EXPECT_EQ(j["new_points"], 1);
     EXPECT_EQ(j["new_triangles"], 4);
     EXPECT_EQ(j["nested_loops"], 0);
+    EXPECT_EQ(j["band_loops"], 0);
     EXPECT_GE(j["seconds"].get<double>(), 0.0);
     EXPECT_EQ(j["topology"]["boundary_loops"], 0);
     EXPECT_EQ(j["topology"]["inconsistent_edges"], 0);

@@ -8,10 +8,12 @@
 
 #include <iostream>
 #include <ostream>
+#include <numeric>
 #include <random>
 
 #include <tbb/global_control.h>
 
+#include "geometry/knn_index.h"
 #include "mesh/mesh_stats.h"
 #include "mesh/surface_distance.h"
 #include "repair/hole_detection.h"
@@ -266,6 +268,111 @@ TEST(FillHoles, AHoleWithAnIslandIsLeftOpenAndCounted) {
     EXPECT_EQ(findHoles(mesh).size(), 2u);  // the ring's two borders
     EXPECT_EQ(findSelfIntersections(mesh, filledFaces(mesh)).pairs, 0u);
     EXPECT_EQ(mesh.triangles.size(), faces + r.newTriangles);
+}
+
+namespace {
+
+// A knife of the board pipeline's size whose margin the reconstruction did not close: every
+// face within `r` of the margin removed, all round the outline, so the upper and the lower
+// face are two sheets, each with one border loop running round the whole tool, the loops a
+// band's width apart (the board pipeline's small knife: 0.6-1.2 mm at 0.3 mm spacing).
+struct OpenMargin {
+    synth::StoneTool tool;
+    IndexedMesh mesh;
+};
+OpenMargin knifeWithAnOpenMargin(float r) {
+    OpenMargin k;
+    synth::ToolOptions to;
+    to.type = synth::ToolType::Knife;
+    to.length = 45;
+    to.targetEdge = 0.3;
+    k.tool = synth::makeStoneTool(to);
+    std::vector<Eigen::Vector3f> margin;
+    for (const auto& s : k.tool.margin) margin.push_back(s.position);
+    const KnnIndex index{std::span<const Eigen::Vector3f>(margin)};
+    std::vector<Neighbor> near;
+    k.mesh = k.tool.mesh.clone();
+    cutFaces(k.mesh, [&](const IndexedMesh& m, std::size_t f) {
+        index.knn(centroid(m, f), 1, near);
+        return std::sqrt(near[0].squaredDistance) < r;
+    });
+    return k;
+}
+
+// The faces of the part (across shared vertices) that holds vertex 0.
+std::vector<std::uint8_t> partOfVertexZero(const IndexedMesh& m) {
+    std::vector<std::uint32_t> parent(m.vertices.size());
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](std::uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    for (const Triangle& t : m.triangles) {
+        parent[find(t[0])] = find(t[1]);
+        parent[find(t[1])] = find(t[2]);
+    }
+    std::vector<std::uint8_t> in(m.triangles.size());
+    for (std::size_t f = 0; f < m.triangles.size(); ++f) in[f] = find(m.triangles[f][0]) == find(0) ? 1 : 0;
+    return in;
+}
+
+}  // namespace
+
+TEST(FillHoles, AnOpenMarginIsLeftOpenAndCounted) {
+    // The two loops are the borders of one band of missing surface, the margin. Each filled
+    // on its own as a disc got a cap across the whole blade, through it and over the other
+    // sheet: with the sheets as reconstruction orients them (both outward) and with the lower
+    // one facing inward, as the board pipeline's knife came out of the reconstruction (its
+    // sheets share no edge, so each is oriented on its own; there the caps were 8,000 new
+    // points, p95 0.48 mm). Both loops stay open and are counted, the mesh as it was.
+    for (bool flipLower : {false, true}) {
+        OpenMargin k = knifeWithAnOpenMargin(0.45f);
+        const auto part = partOfVertexZero(k.mesh);
+        ASSERT_GT(std::count(part.begin(), part.end(), 0), 1000);  // two sheets
+        ASSERT_GT(std::count(part.begin(), part.end(), 1), 1000);
+        if (flipLower)
+            for (std::size_t f = 0; f < k.mesh.triangles.size(); ++f)
+                if (!part[f]) std::swap(k.mesh.triangles[f][1], k.mesh.triangles[f][2]);
+        const auto holes = findHoles(k.mesh);
+        ASSERT_EQ(holes.size(), 2u);
+        ASSERT_GT(holes[0].diameter, 40.0);
+        ASSERT_GT(holes[1].diameter, 40.0);
+        // A small hole on the upper face is filled as usual.
+        IndexedMesh mesh = k.mesh.clone();
+        const Eigen::Vector3f top = nearestVertex(mesh, Eigen::Vector3f(0, 0, 5));
+        cutFaces(mesh, ball(top, 1.2f));
+        ASSERT_EQ(findHoles(mesh).size(), 3u);
+        const IndexedMesh before = mesh.clone();
+        const HoleFillingReport r = fillHoles(mesh);
+        EXPECT_EQ(r.holesFound, 3u) << "flipped " << flipLower;
+        EXPECT_EQ(r.bandLoops, 2u) << "flipped " << flipLower;
+        EXPECT_EQ(r.holesFilled, 1u) << "flipped " << flipLower;
+        EXPECT_EQ(r.holesLeftOpen, 0u);
+        EXPECT_EQ(r.nestedLoops, 0u);
+        EXPECT_LT(r.newPoints, 200u) << "flipped " << flipLower;
+        ASSERT_EQ(findHoles(mesh).size(), 2u);  // the margin's two loops
+        for (std::size_t f = 0; f < before.triangles.size(); ++f) ASSERT_EQ(mesh.triangles[f], before.triangles[f]);
+        EXPECT_EQ(findSelfIntersections(mesh, filledFaces(mesh)).pairs, 0u);
+        const SurfaceComparison patch = compareWithReference(filledPart(mesh), SurfaceDistance(k.tool.mesh));
+        EXPECT_LE(patch.maxDistance, 0.3) << "flipped " << flipLower;  // one spacing (the issue: two)
+    }
+}
+
+TEST(FillHoles, TwoLongSlitsNearEachOtherAreTwoHoles) {
+    // Two long thin slits in one face, 0.9 mm apart, a strip of surface between them: more
+    // than four edge lengths apart at their far sides, so no band; each is filled on its own.
+    const ScannedTool& tool = handaxe();
+    IndexedMesh mesh = tool.mesh.clone();
+    const Eigen::Vector3f c = nearestVertex(mesh, Eigen::Vector3f(0, 0, 20));
+    cutFaces(mesh, [&](const IndexedMesh& m, std::size_t f) {
+        const Eigen::Vector3f d = centroid(m, f) - c;
+        if (normalOf(m, f).z() < 0.3f || std::abs(d.x()) > 6.f) return false;
+        return std::abs(d.y() - 0.45f) < 0.2f || std::abs(d.y() + 0.45f) < 0.2f;
+    });
+    ASSERT_EQ(findHoles(mesh).size(), 2u);
+    const Outcome r = fillAndCheck(tool, mesh.clone(), 2);
+    EXPECT_EQ(r.report.bandLoops, 0u);
+    EXPECT_LE(r.patch.maxDistance, 2 * kScanSpacing);
 }
 
 TEST(FillHoles, LongThinHole) {
