@@ -39,6 +39,56 @@ bool endAngle(const std::vector<SlicePoint>& pts, const std::vector<std::uint8_t
     return true;
 }
 
+// The side test near one end of a slice, where the polyline's last segment (from the end point
+// to the last mass centre) is a chord that need not stay inside the section: across a steep,
+// concave margin (a scraper's retouched front) it cuts through the wall and gives the wall's
+// lower part to the other side. Within `radius` of the end the sides are told apart by the
+// bisector of the wedge there instead: the mean directions from the end point to either
+// layer's nearby points, refined a few times from the labels it gives (two-means on the
+// directions). Ends that are no wedge (a flat or rounded end, or one whose bisector does not
+// point into the slice) keep the polyline's sides. `fromFront`: the end is the slice's first
+// point (the slice is ordered by s).
+void refineEnd(const std::vector<SlicePoint>& slice, bool fromFront, float radius, float spacing,
+               std::vector<std::uint8_t>& layer) {
+    const SlicePoint& end = fromFront ? slice.front() : slice.back();
+    const std::size_t m = slice.size();
+    const float minLength = 0.5f * spacing;  // nearer than this the direction is noise
+    for (int iteration = 0; iteration < 3; ++iteration) {
+        Eigen::Vector2f dir[2] = {Eigen::Vector2f::Zero(), Eigen::Vector2f::Zero()};
+        int count[2] = {0, 0};
+        for (std::size_t j = 0; j < m; ++j) {
+            const SlicePoint& p = slice[fromFront ? j : m - 1 - j];
+            if (std::abs(p.s - end.s) > radius) break;
+            const Eigen::Vector2f d(p.s - end.s, p.t - end.t);
+            const float len = d.norm();
+            if (len < minLength || len > radius) continue;
+            const int l = layer[p.index];
+            dir[l] += d / len;
+            ++count[l];
+        }
+        if (count[0] < 3 || count[1] < 3) return;
+        const Eigen::Vector2f a = dir[0].normalized(), c = dir[1].normalized();
+        if (a.dot(c) < -0.85f) return;  // flatter than about 150 degrees: no wedge
+        const Eigen::Vector2f b = (a + c).normalized();
+        if ((fromFront ? b.x() : -b.x()) < 0.5f) return;  // does not point into the slice
+        // Layer 0 is the side of larger t: the perpendicular of b that points that way.
+        const Eigen::Vector2f up = b.x() > 0 ? Eigen::Vector2f(-b.y(), b.x()) : Eigen::Vector2f(b.y(), -b.x());
+        bool changed = false;
+        for (std::size_t j = 0; j < m; ++j) {
+            const SlicePoint& p = slice[fromFront ? j : m - 1 - j];
+            if (std::abs(p.s - end.s) > radius) break;
+            const Eigen::Vector2f d(p.s - end.s, p.t - end.t);
+            if (d.norm() > radius) continue;
+            const std::uint8_t l = d.dot(up) >= 0.f ? 0 : 1;
+            if (layer[p.index] != l) {
+                layer[p.index] = l;
+                changed = true;
+            }
+        }
+        if (!changed) return;
+    }
+}
+
 // Steps 3-6 in one slice: writes the side and the slice's length of each of its points, and
 // the margin angles at its ends (-1 where not measured).
 void splitSlice(std::vector<SlicePoint>& slice, float spacing, const LayerSlicingOptions& o, bool measureEnds,
@@ -69,6 +119,10 @@ void splitSlice(std::vector<SlicePoint>& slice, float spacing, const LayerSlicin
         const float mid = a.y() + w * (b.y() - a.y());
         layer[p.index] = p.t >= mid ? 0 : 1;
         span[p.index] = slice.back().s - slice.front().s;
+    }
+    if (m >= 12 && slice.back().s - slice.front().s > 4.f * o.marginProbeFactor * spacing) {
+        refineEnd(slice, true, o.marginProbeFactor * spacing, spacing, layer);
+        refineEnd(slice, false, o.marginProbeFactor * spacing, spacing, layer);
     }
     // Margin angle at both ends.
     float deg = 0.f;
