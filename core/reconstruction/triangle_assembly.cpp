@@ -394,8 +394,10 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
     // patch needs (a knot of faces at the seam of two layers, say) loses those faces, and the
     // larger gap is tried again.
     std::size_t closed = 0;
-    for (int round = 0; round < 3; ++round) {
+    constexpr int kRounds = 3;
+    for (int round = 0; round < kRounds; ++round) {
         blockers_.clear();
+        lastRound_ = round + 1 == kRounds;
         counts_.loopsTooLong = counts_.loopsNotSimple = counts_.loopsNotFitting = 0;
         closed += closeGaps(oriented.borderHalfEdges, maxEdges, seamMaxEdges, seam);
         if (blockers_.empty()) break;
@@ -405,7 +407,76 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
         removeFaces(blockers_);
         oriented.borderHalfEdges = borderHalfEdgesAround(around);
     }
+    counts_.facesTurned = turnOverUpsideDownFaces();
     return closed;
+}
+
+Eigen::Vector3f TriangleAssembly::faceNormal(const Triangle& t) const {
+    return (points_[t[1]] - points_[t[0]]).cross(points_[t[2]] - points_[t[0]]);
+}
+
+Eigen::Vector3f TriangleAssembly::cornerNormal(std::uint32_t v, std::uint32_t except) const {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (std::uint32_t f : vertexFaces_[v])
+        if (f != except) sum += faceNormal(faces_[f]);
+    return sum;
+}
+
+bool TriangleAssembly::upsideDown(const Triangle& t, std::uint32_t self) const {
+    const Eigen::Vector3f n = faceNormal(t);
+    for (std::uint32_t v : t)
+        if (n.dot(cornerNormal(v, self)) >= 0.f) return false;
+    return true;
+}
+
+std::size_t TriangleAssembly::turnOverUpsideDownFaces() {
+    // A patch face that points away from the surface at all three corners (a gap whose sides
+    // overlapped so that no patch fitted the right way up) is turned over by flipping one of
+    // its edges: the quad it forms with the face across that edge is split along the other
+    // diagonal, when that diagonal is no edge yet and neither new face is upside down. The
+    // faces stay consistently oriented and manifold.
+    std::size_t turned = 0;
+    for (std::uint32_t f = 0; f < faces_.size(); ++f) {
+        if (facePass_[f] != pass_ || !upsideDown(faces_[f], f)) continue;
+        for (int e = 0; e < 3; ++e) {
+            const Triangle t = faces_[f];
+            const std::uint32_t a = t[e], b = t[(e + 1) % 3], c = t[(e + 2) % 3];
+            const std::int64_t gi = faceWith(b, a);
+            if (gi < 0) continue;
+            const auto g = static_cast<std::uint32_t>(gi);
+            std::uint32_t d = 0;
+            for (int k = 0; k < 3; ++k)
+                if (faces_[g][k] == a) d = faces_[g][(k + 1) % 3];  // g runs b -> a -> d
+            if (d == c || edgeFaces(c, d) > 0) continue;
+            const Triangle nf = {c, a, d}, ng = {d, b, c};
+            // Judged against the surface without the two faces being replaced.
+            auto against = [&](const Triangle& x) {
+                const Eigen::Vector3f n = faceNormal(x);
+                int count = 0;
+                for (std::uint32_t v : x) {
+                    Eigen::Vector3f s = cornerNormal(v, f);
+                    for (std::uint32_t h : vertexFaces_[v])
+                        if (h == g) s -= faceNormal(faces_[g]);
+                    count += n.dot(s) < 0.f ? 1 : 0;
+                }
+                return count;
+            };
+            if (against(nf) == 3 || against(ng) == 3) continue;
+            faces_[f] = nf;
+            faces_[g] = ng;
+            auto drop = [&](std::uint32_t v, std::uint32_t face) {
+                auto& fan = vertexFaces_[v];
+                fan.erase(std::find(fan.begin(), fan.end(), face));
+            };
+            drop(a, g);
+            drop(b, f);
+            vertexFaces_[c].push_back(g);
+            vertexFaces_[d].push_back(f);
+            ++turned;
+            break;
+        }
+    }
+    return turned;
 }
 
 std::size_t TriangleAssembly::closeGaps(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& gapEdges,
@@ -486,7 +557,7 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
     auto allowed = [&](std::size_t i, std::size_t j) {
         return j == i + 1 || (i == 0 && j == m - 1) || edgeFaces(loop[i], loop[j]) == 0;
     };
-    std::vector<float> cost(m * m, 0.f);
+    std::vector<double> cost(m * m, 0.0);
     std::vector<std::uint32_t> split(m * m, 0);
     // A patch face on a loop edge must not fold back onto the face on the other side of that
     // edge (min-area alone would allow it on a loop that is not flat).
@@ -497,21 +568,39 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
         const Eigen::Vector3f other = (points_[t[1]] - points_[t[0]]).cross(points_[t[2]] - points_[t[0]]);
         return n.dot(other) < -0.5f * n.norm() * other.norm();  // more than 120 degrees of turn
     };
+    // The surface's own normal at each loop vertex: the sum of its faces' (consistently
+    // oriented, area-weighted) normals. A patch face that points away from it at all three of
+    // its corners is upside down: the loop's two sides overlap there (where two layers'
+    // borders run side by side, one may reach past the other), and min-area alone would fill
+    // the overlap with faces turned over. At a sharp margin a corner's normal is the mean of
+    // both sides', which a face joining the sides agrees with, so such faces stay allowed.
+    cornerNormal_.resize(m);
+    for (std::size_t i = 0; i < m; ++i) cornerNormal_[i] = cornerNormal(loop[i], kNoFace);
+    // Penalties in the loop's own scale: no triangulation of the loop has more area than
+    // `unit` (m - 2 faces, none larger than the squared perimeter), so any patch without a
+    // penalty beats one with, and a fold weighs more than every face turned over together.
+    double perimeter = 0;
+    for (std::size_t i = 0; i < m; ++i) perimeter += (points_[loop[(i + 1) % m]] - points_[loop[i]]).norm();
+    const double unit = static_cast<double>(m) * perimeter * perimeter;
+    const double foldPenalty = 2.0 * static_cast<double>(m) * unit;
     auto area = [&](std::size_t i, std::size_t j, std::size_t k) {
         const Eigen::Vector3f n = (points_[loop[j]] - points_[loop[i]]).cross(points_[loop[k]] - points_[loop[i]]);
-        float a = 0.5f * n.norm();
+        double a = 0.5 * n.norm();
         const bool fold = (j == i + 1 && foldsAt(loop[i], loop[j], n)) || (k == j + 1 && foldsAt(loop[j], loop[k], n)) ||
                           (i == 0 && k == m - 1 && foldsAt(loop[k], loop[i], n));
-        if (fold) a += 1e6f;  // only when nothing else closes the loop
+        const bool upsideDown = n.dot(cornerNormal_[i]) < 0.f && n.dot(cornerNormal_[j]) < 0.f &&
+                                n.dot(cornerNormal_[k]) < 0.f;
+        if (fold) a += foldPenalty;  // only when nothing else closes the loop
+        if (upsideDown) a += unit;   // likewise, and before a fold
         return a;
     };
     for (std::size_t len = 2; len < m; ++len)
         for (std::size_t i = 0; i + len < m; ++i) {
             const std::size_t j = i + len;
-            float best = std::numeric_limits<float>::max();
+            double best = std::numeric_limits<double>::max();
             for (std::size_t k = i + 1; k < j; ++k) {
                 if (!allowed(i, k) || !allowed(k, j)) continue;
-                const float c = cost[i * m + k] + cost[k * m + j] + area(i, k, j);
+                const double c = cost[i * m + k] + cost[k * m + j] + area(i, k, j);
                 if (c < best) {
                     best = c;
                     split[i * m + j] = static_cast<std::uint32_t>(k);
@@ -519,7 +608,7 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
             }
             cost[i * m + j] = best;
         }
-    if (cost[m - 1] == std::numeric_limits<float>::max()) {
+    if (cost[m - 1] == std::numeric_limits<double>::max()) {
         // Every triangulation needs a diagonal that is an edge already: those edges' faces
         // block the gap.
         for (std::size_t i = 0; i < m; ++i)
@@ -535,6 +624,8 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
     }
     std::vector<Triangle> patch;
     std::vector<std::pair<std::size_t, std::size_t>> stack{{0, m - 1}};
+    const bool penalized = cost[m - 1] >= unit;
+    std::size_t blocking = 0;
     while (!stack.empty()) {
         const auto [i, j] = stack.back();
         stack.pop_back();
@@ -543,6 +634,27 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
         patch.push_back({loop[i], loop[k], loop[j]});  // runs the loop's half-edges
         stack.emplace_back(i, k);
         stack.emplace_back(k, j);
+        if (penalized && !lastRound_) {
+            // Only a face turned over (or folded onto a neighbour) closes this loop: the faces
+            // on its loop edges are in the way (they overlap the gap); they go, and the larger
+            // gap is tried in the next round.
+            const Eigen::Vector3f n = (points_[loop[k]] - points_[loop[i]]).cross(points_[loop[j]] - points_[loop[i]]);
+            if (area(i, k, j) < 0.5 * n.norm() + 0.5 * unit) continue;
+            const std::pair<std::size_t, std::size_t> edges[3] = {{i, k}, {k, j}, {j, i}};
+            for (const auto& [a, b] : edges) {
+                const bool loopEdge = b == a + 1 || (a == m - 1 && b == 0);
+                if (!loopEdge) continue;
+                const std::int64_t f = faceWith(loop[b], loop[a]);
+                if (f >= 0) {
+                    blockers_.push_back(static_cast<std::uint32_t>(f));
+                    ++blocking;
+                }
+            }
+        }
+    }
+    if (blocking > 0) {
+        ++counts_.loopsNotFitting;
+        return false;
     }
     // All or nothing: a patch that would break the surface is left open. Sectors are not
     // compared: the patch lies inside a simple loop, and the loop's vertices may carry

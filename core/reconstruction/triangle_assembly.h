@@ -45,7 +45,11 @@ public:
     // regions the scanner never saw; 0 closes none). Returns how many gaps it closed.
     // A gap with a vertex marked in `seam` (the border points two layers share) may have up
     // to seamMaxEdges edges: there the layers' borders run side by side along the margin and
-    // leave long, narrow gaps that are no unscanned region.
+    // leave long, narrow gaps that are no unscanned region. A gap is closed by a minimum-area
+    // patch that avoids faces turned over (pointing away from the surface at all three
+    // corners) and faces folded onto a neighbour; where only such a patch fits, the faces on
+    // its edges are taken to overlap the gap and go, and the larger gap is tried again. Patch
+    // faces still turned over at the end are turned by an edge flip where one fits.
     std::size_t closeSmallLoops(std::size_t maxEdges, std::size_t seamMaxEdges = 0,
                                 std::span<const std::uint8_t> seam = {});
 
@@ -57,6 +61,7 @@ public:
         std::size_t proposed = 0, byThree = 0, byTwo = 0, byOne = 0, rejected = 0;
         std::size_t foldedFacesRemoved = 0;
         std::size_t loopsClosed = 0, loopsTooLong = 0, loopsNotSimple = 0, loopsNotFitting = 0;
+        std::size_t facesTurned = 0;  // patch faces turned the right way up by an edge flip
     };
     const Counts& counts() const noexcept { return counts_; }
 
@@ -74,6 +79,10 @@ private:
     std::size_t closeGaps(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& gapEdges, std::size_t maxEdges,
                           std::size_t seamMaxEdges, std::span<const std::uint8_t> seam);
     bool closeLoop(const std::vector<std::uint32_t>& loop);
+    Eigen::Vector3f faceNormal(const Triangle& t) const;  // area-weighted
+    Eigen::Vector3f cornerNormal(std::uint32_t v, std::uint32_t except) const;  // of v's faces but one
+    bool upsideDown(const Triangle& t, std::uint32_t self) const;
+    std::size_t turnOverUpsideDownFaces();
     static void splitAtRepeats(const std::vector<std::uint32_t>& walk, std::vector<std::vector<std::uint32_t>>& pieces);
     std::int64_t faceWith(std::uint32_t a, std::uint32_t b) const;  // the face that runs a -> b, or -1
     void insert(const Triangle& t);
@@ -82,6 +91,8 @@ private:
     std::vector<Eigen::Vector3f> frame_;
     std::vector<Triangle> faces_;
     std::vector<std::uint8_t> facePass_;
+    std::vector<Eigen::Vector3f> cornerNormal_;  // closeLoop's scratch
+    bool lastRound_ = true;  // closeLoop closes a loop even with faces turned over
     std::vector<std::uint32_t> blockers_;  // faces in the way of a gap's patch (closeLoop)
     std::uint8_t pass_ = 0;
     std::vector<std::vector<std::uint32_t>> vertexFaces_;
