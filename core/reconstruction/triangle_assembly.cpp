@@ -3,6 +3,7 @@
 #include "mesh/orientation.h"
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -399,7 +400,10 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
         blockers_.clear();
         lastRound_ = round + 1 == kRounds;
         counts_.loopsTooLong = counts_.loopsNotSimple = counts_.loopsNotFitting = 0;
+        overlapping_.clear();
         closed += closeGaps(oriented.borderHalfEdges, maxEdges, seamMaxEdges, seam);
+        keepEveryVertexInTheSurface(overlapping_);
+        blockers_.insert(blockers_.end(), overlapping_.begin(), overlapping_.end());
         if (blockers_.empty()) break;
         std::sort(blockers_.begin(), blockers_.end());
         blockers_.erase(std::unique(blockers_.begin(), blockers_.end()), blockers_.end());
@@ -409,6 +413,26 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
     }
     counts_.facesTurned = turnOverUpsideDownFaces();
     return closed;
+}
+
+void TriangleAssembly::keepEveryVertexInTheSurface(std::vector<std::uint32_t>& faces) const {
+    // Faces that overlap a gap go so that the larger gap can be closed the right way up; but a
+    // vertex that would lose all its faces would be left inside the larger gap, out of the
+    // surface: its faces stay (its gap is then closed in the last round as it can be).
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    auto listed = [&](std::uint32_t f) { return std::binary_search(faces.begin(), faces.end(), f); };
+    std::vector<std::uint32_t> keep;
+    for (std::uint32_t f : faces)
+        for (std::uint32_t v : faces_[f]) {
+            const auto& fan = vertexFaces_[v];
+            if (std::all_of(fan.begin(), fan.end(), listed)) keep.insert(keep.end(), fan.begin(), fan.end());
+        }
+    if (keep.empty()) return;
+    std::sort(keep.begin(), keep.end());
+    std::vector<std::uint32_t> rest;
+    std::set_difference(faces.begin(), faces.end(), keep.begin(), keep.end(), std::back_inserter(rest));
+    faces.swap(rest);
 }
 
 Eigen::Vector3f TriangleAssembly::faceNormal(const Triangle& t) const {
@@ -646,7 +670,7 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
                 if (!loopEdge) continue;
                 const std::int64_t f = faceWith(loop[b], loop[a]);
                 if (f >= 0) {
-                    blockers_.push_back(static_cast<std::uint32_t>(f));
+                    overlapping_.push_back(static_cast<std::uint32_t>(f));
                     ++blocking;
                 }
             }

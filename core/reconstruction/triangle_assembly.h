@@ -83,6 +83,7 @@ private:
     Eigen::Vector3f cornerNormal(std::uint32_t v, std::uint32_t except) const;  // of v's faces but one
     bool upsideDown(const Triangle& t, std::uint32_t self) const;
     std::size_t turnOverUpsideDownFaces();
+    void keepEveryVertexInTheSurface(std::vector<std::uint32_t>& faces) const;
     static void splitAtRepeats(const std::vector<std::uint32_t>& walk, std::vector<std::vector<std::uint32_t>>& pieces);
     std::int64_t faceWith(std::uint32_t a, std::uint32_t b) const;  // the face that runs a -> b, or -1
     void insert(const Triangle& t);
@@ -93,6 +94,7 @@ private:
     std::vector<std::uint8_t> facePass_;
     std::vector<Eigen::Vector3f> cornerNormal_;  // closeLoop's scratch
     bool lastRound_ = true;  // closeLoop closes a loop even with faces turned over
+    std::vector<std::uint32_t> overlapping_;  // faces on the edges of a patch that only fits turned over
     std::vector<std::uint32_t> blockers_;  // faces in the way of a gap's patch (closeLoop)
     std::uint8_t pass_ = 0;
     std::vector<std::vector<std::uint32_t>> vertexFaces_;
