@@ -374,6 +374,10 @@ std::int64_t TriangleAssembly::faceWith(std::uint32_t a, std::uint32_t b) const 
 std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t seamMaxEdges,
                                               std::span<const std::uint8_t> seam) {
     ++pass_;
+    // Faces turned over come from the overlap of two layers' borders along their seam; with one
+    // pass (and for callers that close the gaps of a mesh of their own) gaps are closed as
+    // before, by area and folds alone.
+    guardTurnedOver_ = !seam.empty();
     // Orient the faces consistently first: then every gap is bounded by directed half-edges
     // that no face uses, and where two gaps touch at one vertex, walking round that vertex's
     // fan tells which half-edge continues which gap. Two faces that run the same half-edge
@@ -411,7 +415,7 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
         removeFaces(blockers_);
         oriented.borderHalfEdges = borderHalfEdgesAround(around);
     }
-    counts_.facesTurned = turnOverUpsideDownFaces();
+    if (guardTurnedOver_) counts_.facesTurned = turnOverUpsideDownFaces();
     return closed;
 }
 
@@ -612,7 +616,7 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
         double a = 0.5 * n.norm();
         const bool fold = (j == i + 1 && foldsAt(loop[i], loop[j], n)) || (k == j + 1 && foldsAt(loop[j], loop[k], n)) ||
                           (i == 0 && k == m - 1 && foldsAt(loop[k], loop[i], n));
-        const bool upsideDown = n.dot(cornerNormal_[i]) < 0.f && n.dot(cornerNormal_[j]) < 0.f &&
+        const bool upsideDown = guardTurnedOver_ && n.dot(cornerNormal_[i]) < 0.f && n.dot(cornerNormal_[j]) < 0.f &&
                                 n.dot(cornerNormal_[k]) < 0.f;
         if (fold) a += foldPenalty;  // only when nothing else closes the loop
         if (upsideDown) a += unit;   // likewise, and before a fold
@@ -658,7 +662,7 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
         patch.push_back({loop[i], loop[k], loop[j]});  // runs the loop's half-edges
         stack.emplace_back(i, k);
         stack.emplace_back(k, j);
-        if (penalized && !lastRound_) {
+        if (penalized && guardTurnedOver_ && !lastRound_) {
             // Only a face turned over (or folded onto a neighbour) closes this loop: the faces
             // on its loop edges are in the way (they overlap the gap); they go, and the larger
             // gap is tried in the next round.

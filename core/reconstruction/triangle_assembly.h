@@ -49,7 +49,8 @@ public:
     // patch that avoids faces turned over (pointing away from the surface at all three
     // corners) and faces folded onto a neighbour; where only such a patch fits, the faces on
     // its edges are taken to overlap the gap and go, and the larger gap is tried again. Patch
-    // faces still turned over at the end are turned by an edge flip where one fits.
+    // faces still turned over at the end are turned by an edge flip where one fits. Those
+    // guards apply with a seam only (layers); without, gaps are closed by area and folds.
     std::size_t closeSmallLoops(std::size_t maxEdges, std::size_t seamMaxEdges = 0,
                                 std::span<const std::uint8_t> seam = {});
 
@@ -93,6 +94,7 @@ private:
     std::vector<Triangle> faces_;
     std::vector<std::uint8_t> facePass_;
     std::vector<Eigen::Vector3f> cornerNormal_;  // closeLoop's scratch
+    bool guardTurnedOver_ = false;  // closeSmallLoops with a seam: the guards against faces turned over
     bool lastRound_ = true;  // closeLoop closes a loop even with faces turned over
     std::vector<std::uint32_t> overlapping_;  // faces on the edges of a patch that only fits turned over
     std::vector<std::uint32_t> blockers_;  // faces in the way of a gap's patch (closeLoop)
