@@ -95,6 +95,11 @@ int main(int argc, char** argv) {
             // Measured: the merged cloud holds about area / (1.43 s^2) points.
             synth::HeadSampleOptions ho;
             ho.spacing = std::sqrt(meshArea(tool.mesh) / (1.43 * points));
+            // 150k points make the board's smallest tools (20 mm) 0.04 mm apart; the noise keeps
+            // the ratio of the reconstruction's quality targets (0.02 mm at 0.2 mm), a sensor as
+            // fine as the raster. With 0.02 mm at 0.04 mm the reconstruction leaves up to 200
+            // open loops on such a tool (docs/processing.md).
+            ho.noise = std::min(0.02, 0.1 * ho.spacing);
             ho.seed = seed * 1000 + i;
             parts[i - b] = synth::sampleHeads(tool.mesh, ho);
         });
