@@ -165,10 +165,16 @@ HoleFillingReport fillHoles(IndexedMesh& mesh, const HoleFillingOptions& options
     progress.throwIfCancelled();
 
     // Append in hole order: the same mesh whatever the threads did first.
-    const bool hadLabels = mesh.hasFaceLabels();
-    if (!hadLabels) mesh.faceLabels.assign(mesh.triangles.size(), kLabelNone);
+    // Every array grows once, to its final size (push_back's doubling would copy the mesh's
+    // arrays into twice their size).
+    std::size_t addedPoints = 0, addedFaces = 0;
+    for (const HolePatch& p : patches) addedPoints += p.newPoints.size(), addedFaces += p.faces.size();
     const std::size_t firstNewVertex = mesh.vertices.size();
     const std::size_t firstNewFace = mesh.triangles.size();
+    mesh.vertices.reserve(firstNewVertex + addedPoints);
+    mesh.triangles.reserve(firstNewFace + addedFaces);
+    mesh.faceLabels.reserve(firstNewFace + addedFaces);
+    if (!mesh.hasFaceLabels()) mesh.faceLabels.assign(firstNewFace, kLabelNone);
     for (const HolePatch& p : patches) {
         const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
         for (const auto& q : p.newPoints) mesh.vertices.addPoint(q);

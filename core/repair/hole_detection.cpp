@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace lithoscan {
@@ -37,57 +36,48 @@ VertexFaces vertexFaces(const IndexedMesh& mesh) {
 }
 
 VertexFaces borderVertexFaces(const IndexedMesh& mesh) {
-    const std::size_t nv = mesh.vertices.size(), nf = mesh.triangles.size(), block = 65536;
-    const std::size_t blocks = (nf + block - 1) / block;
+    // One array the size of the mesh (the sums, then each border vertex's place in the table)
+    // and passes over the faces, nothing else of the mesh's size: on a large mesh with small
+    // holes this pass is most of hole filling's fixed cost, and fresh memory costs a page
+    // fault per 4 KiB.
+    const std::size_t nv = mesh.vertices.size(), nf = mesh.triangles.size();
     auto hash = [](std::uint64_t x) {  // splitmix64's finaliser: a bijection that mixes all bits
         x += 0x9e3779b97f4a7c15ull;
         x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
         x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
         return x ^ (x >> 31);
     };
-    // Per thread sums (wrapping addition commutes: the same sums whatever the split).
-    tbb::enumerable_thread_specific<std::vector<std::uint64_t>> sums([nv] { return std::vector<std::uint64_t>(nv, 0); });
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
-        std::vector<std::uint64_t>& s = sums.local();
-        for (std::size_t f = r.begin() * block, end = std::min(nf, r.end() * block); f < end; ++f) {
-            const Triangle& t = mesh.triangles[f];
-            const std::uint64_t h0 = hash(t[0]), h1 = hash(t[1]), h2 = hash(t[2]);
-            s[t[0]] += h1 - h2;
-            s[t[1]] += h2 - h0;
-            s[t[2]] += h0 - h1;
-        }
-    });
-    std::vector<std::uint8_t> border(nv, 0);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 16384), [&](const auto& r) {
-        for (std::size_t v = r.begin(); v != r.end(); ++v) {
-            std::uint64_t total = 0;
-            for (const auto& s : sums) total += s[v];
-            border[v] = total != 0 ? 1 : 0;
-        }
-    });
-    sums.clear();
-    // The faces at those vertices, in ascending order (blocks found in parallel, joined in order).
-    std::vector<std::vector<std::uint32_t>> parts(blocks);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
-        for (std::size_t b = r.begin(); b != r.end(); ++b)
-            for (std::size_t f = b * block, end = std::min(nf, (b + 1) * block); f < end; ++f) {
-                const Triangle& t = mesh.triangles[f];
-                if (border[t[0]] | border[t[1]] | border[t[2]]) parts[b].push_back(static_cast<std::uint32_t>(f));
-            }
-    });
-    std::vector<std::uint32_t> near;
-    for (const auto& p : parts) near.insert(near.end(), p.begin(), p.end());
+    std::vector<std::uint64_t> sum(nv, 0);
+    for (std::size_t f = 0; f < nf; ++f) {
+        const Triangle& t = mesh.triangles[f];
+        const std::uint64_t h0 = hash(t[0]), h1 = hash(t[1]), h2 = hash(t[2]);
+        sum[t[0]] += h1 - h2;
+        sum[t[1]] += h2 - h0;
+        sum[t[2]] += h0 - h1;
+    }
     VertexFaces vf;
-    vf.start.assign(nv + 1, 0);
-    for (std::uint32_t f : near)
-        for (std::uint32_t v : mesh.triangles[f])
-            if (border[v]) ++vf.start[v + 1];
-    for (std::size_t v = 0; v < nv; ++v) vf.start[v + 1] += vf.start[v];
-    vf.face.resize(vf.start[nv]);
+    vf.sparse = true;
+    for (std::size_t v = 0; v < nv; ++v)
+        if (sum[v] != 0) vf.vertex.push_back(static_cast<std::uint32_t>(v));
+    // sum[v] becomes 1 + v's place among the border vertices (0: not on a border).
+    for (std::size_t i = 0; i < vf.vertex.size(); ++i) sum[vf.vertex[i]] = i + 1;
+    vf.start.assign(vf.vertex.size() + 1, 0);
+    std::vector<std::uint32_t> near;  // faces at a border vertex, ascending
+    for (std::size_t f = 0; f < nf; ++f) {
+        const Triangle& t = mesh.triangles[f];
+        const std::uint64_t s0 = sum[t[0]], s1 = sum[t[1]], s2 = sum[t[2]];
+        if ((s0 | s1 | s2) == 0) continue;
+        near.push_back(static_cast<std::uint32_t>(f));
+        if (s0) ++vf.start[s0];
+        if (s1) ++vf.start[s1];
+        if (s2) ++vf.start[s2];
+    }
+    for (std::size_t i = 0; i < vf.vertex.size(); ++i) vf.start[i + 1] += vf.start[i];
+    vf.face.resize(vf.start.back());
     std::vector<std::uint32_t> fill(vf.start.begin(), vf.start.end() - 1);
     for (std::uint32_t f : near)
         for (std::uint32_t v : mesh.triangles[f])
-            if (border[v]) vf.face[fill[v]++] = f;
+            if (const std::uint64_t s = sum[v]) vf.face[fill[s - 1]++] = f;
     return vf;
 }
 
@@ -122,14 +112,16 @@ std::vector<Hole> findHoles(const IndexedMesh& mesh, const VertexFaces& around) 
     // Border half-edges: (b, a) for a face half-edge a -> b that no face runs the other way.
     // Each vertex a looks at its own faces only: a -> b has a twin when one of them runs
     // b -> a, that is, has b just before a. In parallel blocks of vertices, joined in order.
-    const std::size_t nv = mesh.vertices.size(), block = 16384;
+    // The vertices to look at: all of them, or those a sparse table lists.
+    const std::size_t nv = around.sparse ? around.vertex.size() : mesh.vertices.size(), block = 16384;
     std::vector<std::vector<std::uint64_t>> parts((nv + block - 1) / block);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts.size(), 1), [&](const auto& r) {
         std::vector<std::uint32_t> next, prev;
         for (std::size_t blk = r.begin(); blk != r.end(); ++blk)
-            for (auto a = static_cast<std::uint32_t>(blk * block), end = static_cast<std::uint32_t>(std::min(nv, (blk + 1) * block));
-                 a < end; ++a) {
-                const auto faces = around.of(a);
+            for (std::size_t slot = blk * block, end = std::min(nv, (blk + 1) * block); slot < end; ++slot) {
+                const std::uint32_t a = around.sparse ? around.vertex[slot] : static_cast<std::uint32_t>(slot);
+                const std::span<const std::uint32_t> faces{around.face.data() + around.start[slot],
+                                                           around.face.data() + around.start[slot + 1]};
                 if (faces.empty()) continue;
                 next.clear();
                 prev.clear();

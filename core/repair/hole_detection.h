@@ -4,6 +4,7 @@
 // the paper's equation (4).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -15,12 +16,23 @@
 
 namespace lithoscan {
 
-// Faces around each vertex, in CSR form: faces of vertex v are face[start[v] .. start[v+1]).
+// Faces around each vertex, in CSR form. Dense (vertexFaces): the faces of vertex v are
+// face[start[v] .. start[v+1]). Sparse (borderVertexFaces): only the vertices in `vertex`
+// (ascending) list faces, those of vertex[i] being face[start[i] .. start[i+1]); the table's
+// size is that of the border, not of the mesh.
 struct VertexFaces {
     std::vector<std::uint32_t> start, face;
+    std::vector<std::uint32_t> vertex;  // sparse only
+    bool sparse = false;
 
     std::span<const std::uint32_t> of(std::uint32_t v) const noexcept {
-        return {face.data() + start[v], face.data() + start[v + 1]};
+        std::size_t i = v;
+        if (sparse) {
+            const auto it = std::lower_bound(vertex.begin(), vertex.end(), v);
+            if (it == vertex.end() || *it != v) return {};
+            i = static_cast<std::size_t>(it - vertex.begin());
+        }
+        return {face.data() + start[i], face.data() + start[i + 1]};
     }
 };
 VertexFaces vertexFaces(const IndexedMesh& mesh);

@@ -19,7 +19,8 @@
 // shared, and the best is the one least disturbed. Both run under the executables' memory
 // policy (base/allocator.h).
 //
-//   bench_hole_filling [--quick] [--markdown] [--no-cgal] [--repeat N] [--timeout S]
+//   bench_hole_filling [--quick] [--markdown] [--no-cgal] [--repeat N] [--timeout S] [--only TEXT]
+// --only: just the rows whose label contains TEXT (repeatable).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -207,14 +208,16 @@ int main(int argc, char** argv) {
     bool quick = false, markdown = false, cgal = true;
     long timeout = 600;
     int repeat = 5;
+    std::vector<std::string> only;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--quick")) quick = true;
         else if (!std::strcmp(argv[i], "--markdown")) markdown = true;
         else if (!std::strcmp(argv[i], "--no-cgal")) cgal = false;
         else if (!std::strcmp(argv[i], "--timeout") && i + 1 < argc) timeout = std::strtol(argv[++i], nullptr, 10);
         else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+        else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only.emplace_back(argv[++i]);
         else {
-            std::fprintf(stderr, "usage: bench_hole_filling [--quick] [--markdown] [--no-cgal] [--repeat N] [--timeout S]\n");
+            std::fprintf(stderr, "usage: bench_hole_filling [--quick] [--markdown] [--no-cgal] [--repeat N] [--timeout S] [--only TEXT]\n");
             return 2;
         }
     }
@@ -238,6 +241,8 @@ int main(int argc, char** argv) {
     const auto to = std::chrono::seconds(timeout);
     for (const Case& c : cases) {
         if (quick && c.points > 200000) continue;
+        if (!only.empty() && std::none_of(only.begin(), only.end(), [&](const std::string& w) { return c.label.find(w) != std::string::npos; }))
+            continue;
         const Prepared p = prepare(c);
         // Interleaved: run r of each method before run r + 1 of any.
         ChildResult<Figures> ours, fair;
