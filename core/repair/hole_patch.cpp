@@ -327,17 +327,22 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
             ++out.creases;
         }
     }
+    // The loops still open, found once after each change of the faces (not again before the
+    // closing round and for leftOpen when nothing changed).
+    std::vector<std::vector<std::uint32_t>> loops{first};
+    bool current = false;  // loops == innerLoops(local)? (the first round's is the hole's own)
     bool progressed = true;
-    for (int round = 0; round < o.maxRounds && progressed; ++round) {
-        std::vector<std::vector<std::uint32_t>> loops;
-        if (round == 0) loops.push_back(first);
-        else loops = innerLoops(local);
-        if (loops.empty()) break;
+    for (int round = 0; round < o.maxRounds && progressed && !loops.empty(); ++round) {
         ++out.rounds;
         progressed = fillRound(local, loops, o, false) > 0;
+        if (progressed) loops = innerLoops(local), current = true;
     }
-    if (auto loops = innerLoops(local); !loops.empty()) fillRound(local, loops, o, true);
-    out.leftOpen = innerLoops(local).size();
+    if (!current) loops = innerLoops(local);
+    if (!loops.empty()) {
+        fillRound(local, loops, o, true);
+        loops = innerLoops(local);
+    }
+    out.leftOpen = loops.size();
 
     std::vector<std::uint8_t> free(local.pts.size(), 0);
     for (std::size_t v = 0; v < local.pts.size(); ++v)
