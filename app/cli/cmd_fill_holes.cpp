@@ -6,9 +6,9 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
-#include <tbb/global_control.h>
 
 #include "cli/command.h"
+#include "cli/thread_limit.h"
 #include "cli/fill_holes_options.h"
 #include "cli/json_stats.h"
 #include "io/mesh_io.h"
@@ -32,10 +32,7 @@ void addFillHolesCommand(CLI::App& root) {
     cmd->add_option("--threads", opt->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 256));
     cmd->add_flag("--json", opt->json, "Print holes found and filled, new points and triangles, seconds and topology as JSON");
     cmd->callback([opt] {
-        std::unique_ptr<tbb::global_control> limit;
-        if (opt->threads > 0)
-            limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                          static_cast<std::size_t>(opt->threads));
+        const auto limit = limitThreads(opt->threads);
         IndexedMesh mesh = readMesh(opt->in);
         const HoleFillingReport r = fillHoles(mesh, opt->flags.options());
         writeMesh(opt->out, mesh);

@@ -6,9 +6,9 @@
 #include <iostream>
 #include <memory>
 
-#include <tbb/global_control.h>
 
 #include "cli/command.h"
+#include "cli/thread_limit.h"
 #include "cli/process_session.h"
 
 namespace lithoscan::cli {
@@ -31,10 +31,7 @@ void addProcessCommand(CLI::App& root) {
     cmd->add_flag("--no-fill-holes", opt->noFill, "Leave the meshes' holes open");
     cmd->add_flag("--json", opt->json, "Print the grouping and every artifact's record as JSON");
     cmd->callback([opt] {
-        std::unique_ptr<tbb::global_control> limit;
-        if (opt->threads > 0)
-            limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                          static_cast<std::size_t>(opt->threads));
+        const auto limit = limitThreads(opt->threads);
         SessionProcessing job;
         job.session = opt->session;
         job.out = opt->out;

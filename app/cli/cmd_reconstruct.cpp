@@ -7,9 +7,9 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
-#include <tbb/global_control.h>
 
 #include "cli/command.h"
+#include "cli/thread_limit.h"
 #include "cli/fill_holes_options.h"
 #include "cli/json_stats.h"
 #include "io/mesh_io.h"
@@ -44,10 +44,7 @@ void addReconstructCommand(CLI::App& root) {
     addFillHolesFlags(*cmd, opt->fill, true);
     cmd->add_flag("--json", opt->json, "Print points, triangles, seconds per stage and topology as JSON");
     cmd->callback([opt] {
-        std::unique_ptr<tbb::global_control> limit;
-        if (opt->threads > 0)
-            limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                          static_cast<std::size_t>(opt->threads));
+        const auto limit = limitThreads(opt->threads);
         ReconstructionOptions o;
         o.k = opt->k;
         o.mu = opt->mu;
