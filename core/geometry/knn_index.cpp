@@ -159,6 +159,30 @@ NeighborTable KnnIndex::allNeighbors(std::size_t k, const Progress& progress) co
     return table;
 }
 
+namespace {
+// The `count` nearest of `pts` to q by measuring every one, nearest first (ties by index, as a
+// k-d tree would give them in no particular order: any is right).
+void nearestByScan(std::span<const Eigen::Vector3f> pts, const Eigen::Vector3f& q, std::size_t count,
+                   std::vector<Neighbor>& out) {
+    auto nearer = [](const Neighbor& a, const Neighbor& b) {
+        return a.squaredDistance != b.squaredDistance ? a.squaredDistance < b.squaredDistance : a.index < b.index;
+    };
+    out.clear();
+    for (std::uint32_t j = 0; j < pts.size(); ++j) {
+        const Neighbor c{j, (pts[j] - q).squaredNorm()};
+        if (out.size() < count) {
+            out.push_back(c);
+            std::push_heap(out.begin(), out.end(), nearer);
+        } else if (nearer(c, out.front())) {
+            std::pop_heap(out.begin(), out.end(), nearer);
+            out.back() = c;
+            std::push_heap(out.begin(), out.end(), nearer);
+        }
+    }
+    std::sort_heap(out.begin(), out.end(), nearer);
+}
+}  // namespace
+
 NeighborTable subsetNeighbors(const KnnIndex& index, const NeighborTable& all, std::span<const std::uint32_t> subset,
                               std::size_t k, const Progress& progress) {
     NeighborTable table;
@@ -219,27 +243,42 @@ NeighborTable subsetNeighbors(const KnnIndex& index, const NeighborTable& all, s
         progress.report(static_cast<double>(end) / static_cast<double>(m), "neighbours");
     }
     if (!far.empty()) {
-        // Points whose members are nowhere near (a layer's point among the other layer's):
-        // a k-d tree of the subset alone finds them at once, where ever wider searches in the
-        // whole index would sort ever longer lists.
+        // Points whose members are nowhere near (a layer's point among the other layer's).
         std::sort(far.begin(), far.end());
         std::vector<Eigen::Vector3f> pts(m);
         for (std::size_t i = 0; i < m; ++i) pts[i] = index.point(subset[i]);
-        const KnnIndex own{std::span<const Eigen::Vector3f>(pts)};
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, far.size(), 16), [&](const auto& range) {
-            std::vector<Neighbor> found;
-            for (std::size_t r = range.begin(); r != range.end(); ++r) {
-                const std::uint32_t i = far[r];
-                own.knn(pts[i], k + 1, found);
-                std::size_t taken = 0;
-                for (const Neighbor& f : found) {
-                    if (f.index == i || taken == k) continue;
-                    table.index[i * k + taken] = f.index;
-                    table.squaredDistance[i * k + taken] = f.squaredDistance;
-                    ++taken;
-                }
+        auto store = [&](std::uint32_t i, std::span<const Neighbor> nearest) {
+            std::size_t taken = 0;
+            for (const Neighbor& f : nearest) {
+                if (f.index == i || taken == k) continue;
+                table.index[i * k + taken] = f.index;
+                table.squaredDistance[i * k + taken] = f.squaredDistance;
+                ++taken;
             }
-        });
+        };
+        // A few (the usual case, tens among a million) are cheaper to measure against every
+        // member than a k-d tree of the subset is to build; many get the tree.
+        constexpr std::size_t kBruteForceWork = std::size_t{1} << 26;
+        if (far.size() * m <= kBruteForceWork) {
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, far.size(), 1), [&](const auto& range) {
+                std::vector<Neighbor> heap;
+                for (std::size_t r = range.begin(); r != range.end(); ++r) {
+                    const std::uint32_t i = far[r];
+                    nearestByScan(pts, pts[i], k + 1, heap);
+                    store(i, heap);
+                }
+            });
+        } else {
+            const KnnIndex own{std::span<const Eigen::Vector3f>(pts)};
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, far.size(), 16), [&](const auto& range) {
+                std::vector<Neighbor> found;
+                for (std::size_t r = range.begin(); r != range.end(); ++r) {
+                    const std::uint32_t i = far[r];
+                    own.knn(pts[i], k + 1, found);
+                    store(i, found);
+                }
+            });
+        }
     }
     return table;
 }

@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 
@@ -67,42 +68,89 @@ bool sharedEdgeAgrees(const Triangle& a, const Triangle& b) {
     return true;
 }
 
+// Edges whose faces disagree, counted in blocks.
+struct Conflicts {
+    std::size_t edges = 0;
+    std::vector<std::uint32_t> faces;
+};
+
+// Runs check(i, Conflicts&) over `count` items in parallel blocks and joins the blocks in order.
+template <class Check>
+Conflicts inOrderedBlocks(std::size_t count, Check check) {
+    const std::size_t block = 65536, blocks = (count + block - 1) / block;
+    std::vector<Conflicts> parts(blocks);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b)
+            for (std::size_t i = b * block, end = std::min(count, (b + 1) * block); i < end; ++i) check(i, parts[b]);
+    });
+    Conflicts all;
+    for (Conflicts& p : parts) {
+        all.edges += p.edges;
+        all.faces.insert(all.faces.end(), p.faces.begin(), p.faces.end());
+    }
+    return all;
+}
+
 // Breadth-first over each part, flipping faces to agree with the one they were reached from;
 // then the edges whose faces still disagree, and the borders as directed half-edges.
-// `forNeighbours(f, visit)` calls visit(g) for each face g across an edge of f.
+// `forNeighbours(f, visit)` calls visit(g, slot) for each face g across an edge of f, where
+// slot is the edge's corner in f as the faces came (see `across`), or -1 when not known;
+// `forPairs(check)` calls check(a, b, slot) for each pair of faces on an edge, in parallel
+// blocks. `component`, when given, gets each face's part.
 template <class ForNeighbours, class ForPairs>
 OrientationReport orientByFlooding(std::vector<Triangle>& faces, ForNeighbours forNeighbours, ForPairs forPairs,
-                                   const std::vector<FaceAdjacency::Single>& single) {
+                                   const std::vector<FaceAdjacency::Single>& single,
+                                   std::vector<std::uint32_t>* component) {
     OrientationReport report;
     const std::size_t nf = faces.size();
-    std::vector<char> seen(nf, 0);
+    // 0 unseen, 1 seen as it came, 2 seen and flipped (corners 1 and 2 swapped).
+    std::vector<std::uint8_t> state(nf, 0);
+    if (component) component->assign(nf, 0);
+    // Whether g agrees with f across f's edge `slot`: f runs a -> b there, g must run b -> a.
+    // A slot names corners as the faces came; a flipped face (c0, c2, c1) came as (t0, t2, t1).
+    auto agrees = [&](std::uint32_t f, std::uint32_t g, int slot) {
+        if (slot < 0) return sharedEdgeAgrees(faces[f], faces[g]);
+        const Triangle& t = faces[f];
+        std::uint32_t a = t[slot], b = t[(slot + 1) % 3];
+        if (state[f] == 2) {
+            const Triangle came = {t[0], t[2], t[1]};
+            a = came[(slot + 1) % 3];
+            b = came[slot];
+        }
+        return runs(faces[g], b, a);
+    };
     std::vector<std::uint32_t> queue;
     queue.reserve(1024);
     for (std::uint32_t seed = 0; seed < nf; ++seed) {
-        if (seen[seed]) continue;
-        ++report.components;
-        seen[seed] = 1;
+        if (state[seed]) continue;
+        const auto part = static_cast<std::uint32_t>(report.components++);
+        state[seed] = 1;
         queue.assign({seed});
         for (std::size_t head = 0; head < queue.size(); ++head) {
             const std::uint32_t f = queue[head];
-            forNeighbours(f, [&](std::uint32_t g) {
-                if (seen[g]) return;
-                seen[g] = 1;
-                if (!sharedEdgeAgrees(faces[f], faces[g])) {
+            if (component) (*component)[f] = part;
+            forNeighbours(f, [&](std::uint32_t g, int slot) {
+                if (state[g]) return;
+                state[g] = 1;
+                if (!agrees(f, g, slot)) {
                     std::swap(faces[g][1], faces[g][2]);
+                    state[g] = 2;
                     ++report.flippedFaces;
                 }
                 queue.push_back(g);
             });
         }
     }
-    forPairs([&](std::uint32_t a, std::uint32_t b) {
-        if (!sharedEdgeAgrees(faces[a], faces[b])) {
-            ++report.conflictingEdges;
-            report.conflictingFaces.push_back(a);
-            report.conflictingFaces.push_back(b);
+    // The check reads faces only: blocks in parallel, joined in order.
+    Conflicts all = forPairs([&](std::uint32_t a, std::uint32_t b, int slot, Conflicts& out) {
+        if (!agrees(a, b, slot)) {
+            ++out.edges;
+            out.faces.push_back(a);
+            out.faces.push_back(b);
         }
     });
+    report.conflictingEdges = all.edges;
+    report.conflictingFaces = std::move(all.faces);
     std::sort(report.conflictingFaces.begin(), report.conflictingFaces.end());
     report.conflictingFaces.erase(std::unique(report.conflictingFaces.begin(), report.conflictingFaces.end()),
                                   report.conflictingFaces.end());
@@ -131,15 +179,18 @@ OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, const 
     return orientByFlooding(
         faces,
         [&](std::uint32_t f, auto&& visit) {
-            for (std::uint32_t e = start[f]; e < start[f + 1]; ++e) visit(adj[e]);
+            for (std::uint32_t e = start[f]; e < start[f + 1]; ++e) visit(adj[e], -1);
         },
         [&](auto&& check) {
-            for (const auto& [a, b] : pairs) check(a, b);
+            return inOrderedBlocks(pairs.size(), [&](std::size_t i, Conflicts& out) {
+                check(pairs[i].first, pairs[i].second, -1, out);
+            });
         },
-        adjacency.single);
+        adjacency.single, nullptr);
 }
 
-OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, std::span<const std::uint32_t> across) {
+OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, std::span<const std::uint32_t> across,
+                                            std::vector<std::uint32_t>* component) {
     if (across.size() != 3 * faces.size())
         throw InvalidArgument("makeOrientationConsistent: 3 neighbours per face expected");
     std::vector<FaceAdjacency::Single> single;  // the borders, from the faces as they come
@@ -154,14 +205,17 @@ OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, std::s
         faces,
         [&](std::uint32_t f, auto&& visit) {
             for (int k = 0; k < 3; ++k)
-                if (isFace(across[3 * f + k])) visit(across[3 * f + k]);
+                if (isFace(across[3 * f + k])) visit(across[3 * f + k], k);
         },
         [&](auto&& check) {
-            for (std::uint32_t f = 0; f < faces.size(); ++f)
-                for (int k = 0; k < 3; ++k)
-                    if (isFace(across[3 * f + k]) && f < across[3 * f + k]) check(f, across[3 * f + k]);
+            return inOrderedBlocks(faces.size(), [&](std::size_t f, Conflicts& out) {
+                for (int k = 0; k < 3; ++k) {
+                    const std::uint32_t g = across[3 * f + k];
+                    if (isFace(g) && f < g) check(static_cast<std::uint32_t>(f), g, k, out);
+                }
+            });
         },
-        single);
+        single, component);
 }
 
 namespace {

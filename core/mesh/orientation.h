@@ -50,7 +50,10 @@ OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, const 
 // face has that edge (a border), kManyFaces where two or more others have it.
 constexpr std::uint32_t kNoFace = UINT32_MAX;
 constexpr std::uint32_t kManyFaces = UINT32_MAX - 1;
-OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, std::span<const std::uint32_t> across);
+// `component`, when given, gets each face's part (0 .. components - 1, in the order of each
+// part's lowest face): parts connected through edges of exactly two faces.
+OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, std::span<const std::uint32_t> across,
+                                            std::vector<std::uint32_t>* component = nullptr);
 
 // Turns each connected part of an already consistent mesh outward (see orientFaces).
 void orientOutward(IndexedMesh& mesh, std::span<const Eigen::Vector3f> referenceNormals = {});

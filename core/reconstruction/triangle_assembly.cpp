@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <unordered_map>
 
 #include <Eigen/Geometry>
@@ -265,10 +266,44 @@ std::vector<std::uint32_t> TriangleAssembly::borderVertices() const {
     return out;
 }
 
-std::vector<std::uint32_t> TriangleAssembly::tinyComponents() const {
+std::vector<std::uint32_t> TriangleAssembly::tinyComponents(const std::vector<std::uint32_t>& part,
+                                                             std::size_t parts) const {
     // Islands of a few faces beside a large surface: points that one layer or ring took
     // differently from their neighbours, left floating in a gap they would otherwise close.
+    // An island is faces joined through vertices; `part` joins them through edges (the
+    // orientation's flood), so an island is made of parts. Only parts smaller than an island
+    // can be in one: they are joined to every part that shares a vertex with them, and those
+    // sets are measured (a set that holds a larger part is no island whatever else it holds).
     constexpr std::size_t kIslandFaces = 24;
+    std::vector<std::uint32_t> size(parts, 0);
+    for (std::uint32_t p : part) ++size[p];
+    const std::size_t largest = size.empty() ? 0 : *std::max_element(size.begin(), size.end());
+    std::vector<std::uint32_t> out;
+    // Islands are cut only beside a large surface; whether the largest set of parts is large
+    // enough needs all of them joined, which a surface whose every part is small has to pay for.
+    if (largest < 100 * kIslandFaces) return tinyComponentsByVertices(kIslandFaces);
+    std::vector<std::uint32_t> parent(parts);
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](std::uint32_t a) {
+        while (parent[a] != a) a = parent[a] = parent[parent[a]];
+        return a;
+    };
+    bool anySmall = false;
+    for (std::uint32_t f = 0; f < faces_.size(); ++f) {
+        if (size[part[f]] >= kIslandFaces) continue;
+        anySmall = true;
+        for (std::uint32_t v : faces_[f])
+            for (std::uint32_t g : vertexFaces_[v]) parent[find(part[f])] = find(part[g]);
+    }
+    if (!anySmall) return out;
+    std::vector<std::uint32_t> joined(parts, 0);
+    for (std::uint32_t p = 0; p < parts; ++p) joined[find(p)] += size[p];
+    for (std::uint32_t f = 0; f < faces_.size(); ++f)
+        if (size[part[f]] < kIslandFaces && joined[find(part[f])] < kIslandFaces) out.push_back(f);
+    return out;
+}
+
+std::vector<std::uint32_t> TriangleAssembly::tinyComponentsByVertices(std::size_t islandFaces) const {
     std::vector<std::uint32_t> parent(vertexFaces_.size());
     for (std::uint32_t v = 0; v < parent.size(); ++v) parent[v] = v;
     auto find = [&](std::uint32_t a) {
@@ -283,9 +318,9 @@ std::vector<std::uint32_t> TriangleAssembly::tinyComponents() const {
     for (const Triangle& t : faces_) ++size[find(t[0])];
     const std::size_t largest = size.empty() ? 0 : *std::max_element(size.begin(), size.end());
     std::vector<std::uint32_t> out;
-    if (largest < 100 * kIslandFaces) return out;
+    if (largest < 100 * islandFaces) return out;
     for (std::uint32_t f = 0; f < faces_.size(); ++f)
-        if (size[find(faces_[f][0])] < kIslandFaces) out.push_back(f);
+        if (size[find(faces_[f][0])] < islandFaces) out.push_back(f);
     return out;
 }
 
@@ -390,9 +425,11 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
     // fan tells which half-edge continues which gap. Two faces that run the same half-edge
     // cannot both be right (the surface folds there): both go, and the gap they leave is
     // closed like any other.
-    OrientationReport oriented = makeOrientationConsistent(faces_, acrossEdges());
+    std::vector<std::uint32_t> part;
+    OrientationReport oriented = makeOrientationConsistent(faces_, acrossEdges(), &part);
     std::vector<std::uint32_t> drop = oriented.conflictingFaces;
-    const std::vector<std::uint32_t> islands = tinyComponents();
+    const std::vector<std::uint32_t> islands = tinyComponents(part, oriented.components);
+    std::vector<std::uint32_t>().swap(part);
     drop.insert(drop.end(), islands.begin(), islands.end());
     std::sort(drop.begin(), drop.end());
     drop.erase(std::unique(drop.begin(), drop.end()), drop.end());

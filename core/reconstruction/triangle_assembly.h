@@ -76,7 +76,9 @@ private:
     bool sectorFree(std::uint32_t p, std::uint32_t a, std::uint32_t b) const;
     std::size_t edgeFaces(std::uint32_t a, std::uint32_t b) const;
     void removeFaces(const std::vector<std::uint32_t>& ascending);
-    std::vector<std::uint32_t> tinyComponents() const;
+    // Faces of the islands to drop, from the parts of makeOrientationConsistent.
+    std::vector<std::uint32_t> tinyComponents(const std::vector<std::uint32_t>& part, std::size_t parts) const;
+    std::vector<std::uint32_t> tinyComponentsByVertices(std::size_t islandFaces) const;
     std::vector<std::uint32_t> acrossEdges() const;  // as makeOrientationConsistent takes them
     std::vector<std::uint32_t> verticesOf(const std::vector<std::uint32_t>& faces,
                                           const std::vector<std::pair<std::uint32_t, std::uint32_t>>& halfEdges) const;

@@ -1,0 +1,130 @@
+// makeOrientationConsistent: both ways of giving the faces' neighbours (sorted edges, and the
+// faces across each edge as the reconstruction finds them) flip the same faces, report a
+// non-orientable strip's conflict, and give each face its part.
+#include "mesh/orientation.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+using namespace lithoscan;
+
+namespace {
+
+// An n x m grid of unit squares, two triangles each, vertex ids from `first`.
+std::vector<Triangle> grid(int n, int m, std::uint32_t first = 0) {
+    std::vector<Triangle> f;
+    auto id = [&](int i, int j) { return first + static_cast<std::uint32_t>(j * (n + 1) + i); };
+    for (int j = 0; j < m; ++j)
+        for (int i = 0; i < n; ++i) {
+            f.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+            f.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        }
+    return f;
+}
+
+// A strip of n squares whose ends are glued with a half twist.
+std::vector<Triangle> moebius(int n) {
+    std::vector<Triangle> f;
+    auto top = [&](int i) { return static_cast<std::uint32_t>(i % n); };
+    auto bottom = [&](int i) { return static_cast<std::uint32_t>(n + i % n); };
+    for (int i = 0; i < n; ++i) {
+        std::uint32_t a = top(i), b = bottom(i), c = top(i + 1), d = bottom(i + 1);
+        if (i == n - 1) std::swap(c, d);  // the twist
+        f.push_back({a, c, d});
+        f.push_back({a, d, b});
+    }
+    return f;
+}
+
+// across[3 f + k] as the reconstruction gives it, found here by brute force.
+std::vector<std::uint32_t> acrossOf(const std::vector<Triangle>& faces) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> edgeFaces;
+    for (std::uint32_t f = 0; f < faces.size(); ++f)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = faces[f][k], b = faces[f][(k + 1) % 3];
+            edgeFaces[{std::min(a, b), std::max(a, b)}].push_back(f);
+        }
+    std::vector<std::uint32_t> across(3 * faces.size());
+    for (std::uint32_t f = 0; f < faces.size(); ++f)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = faces[f][k], b = faces[f][(k + 1) % 3];
+            const auto& on = edgeFaces[{std::min(a, b), std::max(a, b)}];
+            across[3 * f + k] = on.size() == 1 ? kNoFace : on.size() == 2 ? (on[0] == f ? on[1] : on[0]) : kManyFaces;
+        }
+    return across;
+}
+
+void flipSome(std::vector<Triangle>& faces, unsigned seed) {
+    std::mt19937 rng(seed);
+    for (Triangle& t : faces)
+        if (rng() % 2) std::swap(t[1], t[2]);
+}
+
+// Edges of two faces that both run the same way.
+std::size_t disagreeingEdges(const std::vector<Triangle>& faces) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+    for (const Triangle& t : faces)
+        for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+    std::size_t n = 0;
+    for (const auto& [e, count] : directed) n += count > 1 ? 1 : 0;
+    return n;
+}
+
+}  // namespace
+
+TEST(Orientation, BothNeighbourFormsFlipTheSameFaces) {
+    std::vector<Triangle> a = grid(30, 20);
+    flipSome(a, 7);
+    std::vector<Triangle> b = a;
+    const OrientationReport ra = makeOrientationConsistent(a);
+    std::vector<std::uint32_t> part;
+    const OrientationReport rb = makeOrientationConsistent(b, acrossOf(b), &part);
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(disagreeingEdges(a), 0u);
+    EXPECT_EQ(ra.components, 1u);
+    EXPECT_EQ(rb.components, 1u);
+    EXPECT_EQ(ra.flippedFaces, rb.flippedFaces);
+    EXPECT_GT(ra.flippedFaces, 0u);
+    EXPECT_EQ(ra.conflictingEdges, 0u);
+    EXPECT_EQ(rb.conflictingEdges, 0u);
+    EXPECT_EQ(ra.borderHalfEdges, rb.borderHalfEdges);
+    EXPECT_EQ(ra.borderHalfEdges.size(), 2u * (30 + 20));
+    EXPECT_EQ(part, std::vector<std::uint32_t>(a.size(), 0u));
+}
+
+TEST(Orientation, AHalfTwistIsReportedAsAConflict) {
+    std::vector<Triangle> a = moebius(12);
+    flipSome(a, 3);
+    std::vector<Triangle> b = a;
+    const OrientationReport ra = makeOrientationConsistent(a);
+    const OrientationReport rb = makeOrientationConsistent(b, acrossOf(b));
+    EXPECT_EQ(ra.conflictingEdges, 1u);
+    EXPECT_EQ(rb.conflictingEdges, 1u);
+    // Where the seam lands depends on the order the flood meets the faces, which the two
+    // forms give differently.
+    EXPECT_EQ(ra.conflictingFaces.size(), 2u);
+    EXPECT_EQ(rb.conflictingFaces.size(), 2u);
+    EXPECT_EQ(disagreeingEdges(a), 1u);
+    EXPECT_EQ(disagreeingEdges(b), 1u);
+}
+
+TEST(Orientation, EachFaceGetsItsPart) {
+    // Two grids, the second's faces first, and a fan that touches the first grid at one vertex
+    // only (parts join through edges, so it is a part of its own).
+    std::vector<Triangle> faces = grid(4, 4, 100);
+    const std::size_t second = faces.size();
+    const std::vector<Triangle> first = grid(5, 3);
+    faces.insert(faces.end(), first.begin(), first.end());
+    faces.push_back({0, 200, 201});
+    flipSome(faces, 11);
+    std::vector<std::uint32_t> part;
+    const OrientationReport r = makeOrientationConsistent(faces, acrossOf(faces), &part);
+    EXPECT_EQ(r.components, 3u);
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+        const std::uint32_t expected = f < second ? 0u : f + 1 < faces.size() ? 1u : 2u;
+        EXPECT_EQ(part[f], expected) << "face " << f;
+    }
+    EXPECT_EQ(disagreeingEdges(faces), 0u);
+}

@@ -1,0 +1,69 @@
+// TriangleAssembly's gap pass drops islands: sets of fewer than 24 faces, joined through
+// vertices, beside a surface of at least 2,400 (points one ring took differently from their
+// neighbours). A small piece that touches the surface at one vertex, or two small pieces that
+// share a vertex and together have 24 faces, are no islands.
+#include "reconstruction/triangle_assembly.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+using namespace lithoscan;
+
+namespace {
+
+struct Scene {
+    std::vector<Eigen::Vector3f> points;
+    std::vector<Triangle> faces;
+
+    // An n x m grid of unit squares at the origin o (two faces a square); returns the id of its
+    // first vertex. Corner (i, j) is vertex first + j (n + 1) + i.
+    std::uint32_t grid(int n, int m, Eigen::Vector3f o) {
+        const auto first = static_cast<std::uint32_t>(points.size());
+        for (int j = 0; j <= m; ++j)
+            for (int i = 0; i <= n; ++i) points.push_back(o + Eigen::Vector3f(float(i), float(j), 0.f));
+        auto id = [&](int i, int j) { return first + static_cast<std::uint32_t>(j * (n + 1) + i); };
+        for (int j = 0; j < m; ++j)
+            for (int i = 0; i < n; ++i) {
+                faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+                faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+            }
+        return first;
+    }
+    // Renames vertex `from` to `to` in every face (glues two pieces at one vertex).
+    void glue(std::uint32_t from, std::uint32_t to) {
+        for (Triangle& t : faces)
+            for (std::uint32_t& v : t)
+                if (v == from) v = to;
+    }
+    std::size_t afterGapPass() const {
+        TriangleAssembly a(points, std::vector<Eigen::Vector3f>(points.size(), Eigen::Vector3f::UnitZ()));
+        a.addFixedFaces(faces);
+        a.closeSmallLoops(0);
+        return a.takeTriangles().size();
+    }
+};
+
+}  // namespace
+
+TEST(TriangleAssembly, IslandsBesideALargeSurfaceGo) {
+    Scene s;
+    s.grid(40, 40, {0, 0, 0});  // 3,200 faces
+    s.grid(2, 2, {0, 0, 5});    // 8 faces, floating: an island
+    s.grid(3, 3, {10, 0, 5});   // 18 faces, floating: an island
+    // 8 faces touching the surface's corner vertex 0 at their own corner: no island.
+    const std::uint32_t touching = s.grid(2, 2, {-2, -2, 0});
+    s.glue(touching + 2 * 3 + 2, 0);
+    // Two pieces of 12 faces sharing a vertex, 24 together: no island.
+    const std::uint32_t left = s.grid(3, 2, {20, 0, 8});
+    const std::uint32_t right = s.grid(3, 2, {23, 2, 8});
+    s.glue(right, left + 2 * 4 + 3);
+    EXPECT_EQ(s.afterGapPass(), 3200u + 8u + 24u);
+}
+
+TEST(TriangleAssembly, NoIslandsAreCutBesideASmallSurface) {
+    Scene s;
+    s.grid(20, 20, {0, 0, 0});  // 800 faces, fewer than 100 islands' worth
+    s.grid(2, 2, {0, 0, 5});
+    EXPECT_EQ(s.afterGapPass(), 800u + 8u);
+}
