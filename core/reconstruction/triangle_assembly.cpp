@@ -51,25 +51,37 @@ std::size_t TriangleAssembly::edgeFaces(std::uint32_t a, std::uint32_t b) const 
     return n;
 }
 
+namespace {
+
+// A stand-in for atan2 that runs round the circle the same way, on [0, 4) (the "diamond
+// angle"): whether arcs overlap depends only on the cyclic order of their ends, which it keeps,
+// and it needs no trigonometry (fits() asks it some forty times per candidate).
+float pseudoAngle(float y, float x) {
+    const float s = std::abs(x) + std::abs(y);
+    if (!(s > 0.f)) return 0.f;
+    if (y >= 0.f) return x >= 0.f ? y / s : 1.f - x / s;
+    return x < 0.f ? 2.f - y / s : 3.f + x / s;
+}
+
+}  // namespace
+
 bool TriangleAssembly::sectorFree(std::uint32_t p, std::uint32_t a, std::uint32_t b) const {
     if (vertexFaces_[p].empty()) return true;
     Eigen::Vector3f u, v;
     tangentBasis(frame_[p], u, v);
     const Eigen::Vector3f o = points_[p];
-    auto angle = [&](std::uint32_t q) {
-        const Eigen::Vector3f d = points_[q] - o;
-        return std::atan2(d.dot(v), d.dot(u));
-    };
-    // The arc (start, length) of the corner at p, the shorter way round.
+    constexpr float kTurn = 4.f, kHalfTurn = 2.f;  // a full and a half turn in pseudo-angle
+    // The arc (start, length) of the corner at p, the shorter way round: counter-clockwise from
+    // x to y when y lies to the left of x (cross >= 0), else from y to x.
     auto arc = [&](std::uint32_t x, std::uint32_t y, float& start, float& length) {
-        const float ax = angle(x), ay = angle(y);
-        length = ay - ax;
-        if (length < 0) length += kTwoPi;
-        start = ax;
-        if (length > std::numbers::pi_v<float>) {
-            start = ay;
-            length = kTwoPi - length;
-        }
+        const Eigen::Vector3f dx = points_[x] - o, dy = points_[y] - o;
+        const float xu = dx.dot(u), xv = dx.dot(v), yu = dy.dot(u), yv = dy.dot(v);
+        const float ax = pseudoAngle(xv, xu), ay = pseudoAngle(yv, yu);
+        const bool leftTurn = xu * yv - xv * yu >= 0.f;
+        start = leftTurn ? ax : ay;
+        length = leftTurn ? ay - ax : ax - ay;
+        if (length < 0) length += kTurn;
+        if (length > kHalfTurn && xu * yv - xv * yu == 0.f) length = kHalfTurn;  // opposite directions
     };
     float s1, l1;
     arc(a, b, s1, l1);
@@ -84,8 +96,8 @@ bool TriangleAssembly::sectorFree(std::uint32_t p, std::uint32_t a, std::uint32_
         float s2, l2;
         arc(c, d, s2, l2);
         float delta = s2 - s1;
-        if (delta < 0) delta += kTwoPi;
-        if (delta < l1 - eps || delta > kTwoPi - l2 + eps) return false;
+        if (delta < 0) delta += kTurn;
+        if (delta < l1 - eps || delta > kTurn - l2 + eps) return false;
     }
     return true;
 }
@@ -225,7 +237,9 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
         return a.longest != b.longest ? a.longest < b.longest : a.t < b.t;
     };
     std::sort(two.begin(), two.end(), byShortest);
-    for (const Voted& c : two) {
+    for (std::size_t i = 0; i < two.size(); ++i) {
+        const Voted& c = two[i];
+        prefetchAhead(two, i);
         if (fits(c.t)) {
             insert(c.t);
             ++counts_.byTwo;
@@ -234,7 +248,9 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
         }
     }
     std::sort(one.begin(), one.end(), byShortest);
-    for (const Voted& c : one) {
+    for (std::size_t i = 0; i < one.size(); ++i) {
+        const Voted& c = one[i];
+        prefetchAhead(one, i);
         const float limit = std::min({maxEdge[c.t[0]], maxEdge[c.t[1]], maxEdge[c.t[2]]});
         if (c.longest <= limit && fits(c.t)) {
             insert(c.t);
@@ -243,6 +259,26 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
             ++counts_.rejected;
         }
     }
+}
+
+template <class Candidates>
+void TriangleAssembly::prefetchAhead(const Candidates& c, std::size_t i) const {
+    // Candidates sorted by length lie anywhere: without this, fits() waits on memory for each
+    // one's fans, faces, positions and frames. Each is asked for a few candidates before its
+    // turn, each level once the level before it has arrived.
+    constexpr std::size_t kFar = 24, kMid = 12, kNear = 6;
+    if (i + kFar < c.size())
+        for (std::uint32_t v : c[i + kFar].t) {
+            __builtin_prefetch(&vertexFaces_[v]);
+            __builtin_prefetch(&points_[v]);
+            __builtin_prefetch(&frame_[v]);
+        }
+    if (i + kMid < c.size())
+        for (std::uint32_t v : c[i + kMid].t)
+            if (!vertexFaces_[v].empty()) __builtin_prefetch(vertexFaces_[v].data());
+    if (i + kNear < c.size())
+        for (std::uint32_t v : c[i + kNear].t)
+            for (std::uint32_t f : vertexFaces_[v]) __builtin_prefetch(&faces_[f]);
 }
 
 std::vector<std::uint32_t> TriangleAssembly::borderVertices() const {
@@ -325,20 +361,29 @@ std::vector<std::uint32_t> TriangleAssembly::tinyComponentsByVertices(std::size_
 }
 
 std::vector<std::uint32_t> TriangleAssembly::acrossEdges() const {
-    // From the faces kept per vertex: each face looks along its own edges, in parallel.
+    // Each vertex answers for the edges that start at it (x -> y, x at corner k of a face in
+    // its fan), from its fan's faces read once: every face's edge is answered by exactly one
+    // vertex, so the vertices run in parallel.
     std::vector<std::uint32_t> across(3 * faces_.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, faces_.size(), 16384), [&](const auto& r) {
-        for (std::size_t f = r.begin(); f != r.end(); ++f)
-            for (int k = 0; k < 3; ++k) {
-                const std::uint32_t x = faces_[f][k], y = faces_[f][(k + 1) % 3];
-                std::uint32_t other = kNoFace;
-                for (std::uint32_t g : vertexFaces_[x]) {
-                    if (g == f) continue;
-                    const Triangle& t = faces_[g];
-                    if (t[0] == y || t[1] == y || t[2] == y) other = other == kNoFace ? g : kManyFaces;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertexFaces_.size(), 8192), [&](const auto& r) {
+        std::vector<Triangle> fanFaces;
+        for (std::size_t x = r.begin(); x != r.end(); ++x) {
+            const auto& fan = vertexFaces_[x];
+            fanFaces.clear();
+            for (std::uint32_t f : fan) fanFaces.push_back(faces_[f]);
+            for (std::size_t i = 0; i < fan.size(); ++i)
+                for (int k = 0; k < 3; ++k) {
+                    if (fanFaces[i][k] != x) continue;
+                    const std::uint32_t y = fanFaces[i][(k + 1) % 3];
+                    std::uint32_t other = kNoFace;
+                    for (std::size_t j = 0; j < fan.size(); ++j) {
+                        if (j == i) continue;
+                        const Triangle& t = fanFaces[j];
+                        if (t[0] == y || t[1] == y || t[2] == y) other = other == kNoFace ? fan[j] : kManyFaces;
+                    }
+                    across[3 * std::size_t{fan[i]} + static_cast<std::size_t>(k)] = other;
                 }
-                across[3 * f + static_cast<std::size_t>(k)] = other;
-            }
+        }
     });
     return across;
 }
