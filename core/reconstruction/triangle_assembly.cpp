@@ -237,9 +237,7 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
         return a.longest != b.longest ? a.longest < b.longest : a.t < b.t;
     };
     std::sort(two.begin(), two.end(), byShortest);
-    for (std::size_t i = 0; i < two.size(); ++i) {
-        const Voted& c = two[i];
-        prefetchAhead(two, i);
+    for (const Voted& c : two) {
         if (fits(c.t)) {
             insert(c.t);
             ++counts_.byTwo;
@@ -248,9 +246,7 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
         }
     }
     std::sort(one.begin(), one.end(), byShortest);
-    for (std::size_t i = 0; i < one.size(); ++i) {
-        const Voted& c = one[i];
-        prefetchAhead(one, i);
+    for (const Voted& c : one) {
         const float limit = std::min({maxEdge[c.t[0]], maxEdge[c.t[1]], maxEdge[c.t[2]]});
         if (c.longest <= limit && fits(c.t)) {
             insert(c.t);
@@ -259,26 +255,6 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
             ++counts_.rejected;
         }
     }
-}
-
-template <class Candidates>
-void TriangleAssembly::prefetchAhead(const Candidates& c, std::size_t i) const {
-    // Candidates sorted by length lie anywhere: without this, fits() waits on memory for each
-    // one's fans, faces, positions and frames. Each is asked for a few candidates before its
-    // turn, each level once the level before it has arrived.
-    constexpr std::size_t kFar = 24, kMid = 12, kNear = 6;
-    if (i + kFar < c.size())
-        for (std::uint32_t v : c[i + kFar].t) {
-            __builtin_prefetch(&vertexFaces_[v]);
-            __builtin_prefetch(&points_[v]);
-            __builtin_prefetch(&frame_[v]);
-        }
-    if (i + kMid < c.size())
-        for (std::uint32_t v : c[i + kMid].t)
-            if (!vertexFaces_[v].empty()) __builtin_prefetch(vertexFaces_[v].data());
-    if (i + kNear < c.size())
-        for (std::uint32_t v : c[i + kNear].t)
-            for (std::uint32_t f : vertexFaces_[v]) __builtin_prefetch(&faces_[f]);
 }
 
 std::vector<std::uint32_t> TriangleAssembly::borderVertices() const {

@@ -95,8 +95,6 @@ private:
     static void splitAtRepeats(const std::vector<std::uint32_t>& walk, std::vector<std::vector<std::uint32_t>>& pieces);
     std::int64_t faceWith(std::uint32_t a, std::uint32_t b) const;  // the face that runs a -> b, or -1
     void insert(const Triangle& t);
-    template <class Candidates>
-    void prefetchAhead(const Candidates& c, std::size_t i) const;
 
     std::span<const Eigen::Vector3f> points_;
     std::vector<Eigen::Vector3f> frame_;
