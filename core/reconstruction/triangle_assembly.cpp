@@ -34,13 +34,7 @@ float longestEdge(std::span<const Eigen::Vector3f> p, const Triangle& t) {
 }  // namespace
 
 TriangleAssembly::TriangleAssembly(std::span<const Eigen::Vector3f> points, std::vector<Eigen::Vector3f> frameNormals)
-    : points_(points), frame_(std::move(frameNormals)), vertexFaces_(points.size()) {
-    // Room for a typical fan (six faces, a few more at borders) up front, allocated in
-    // parallel: the sequential insertion then rarely touches the allocator.
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertexFaces_.size(), 8192), [&](const auto& r) {
-        for (std::size_t v = r.begin(); v != r.end(); ++v) vertexFaces_[v].reserve(8);
-    });
-}
+    : points_(points), frame_(std::move(frameNormals)), vertexFaces_(points.size()) {}
 
 std::size_t TriangleAssembly::edgeFaces(std::uint32_t a, std::uint32_t b) const {
     std::size_t n = 0;
@@ -125,7 +119,7 @@ void TriangleAssembly::insert(const Triangle& t) {
     const auto id = static_cast<std::uint32_t>(faces_.size());
     faces_.push_back(t);
     facePass_.push_back(pass_);
-    for (std::uint32_t v : t) vertexFaces_[v].push_back(id);
+    for (std::uint32_t v : t) vertexFaces_.push(v, id);
 }
 
 void TriangleAssembly::addFixedFaces(std::span<const Triangle> faces) {
@@ -416,11 +410,11 @@ void TriangleAssembly::removeFaces(const std::vector<std::uint32_t>& ascending) 
     facePass_.resize(out);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertexFaces_.size(), 16384), [&](const auto& r) {
         for (std::size_t v = r.begin(); v != r.end(); ++v) {
-            auto& fan = vertexFaces_[v];
+            const std::span<std::uint32_t> fan = vertexFaces_.mutableFan(v);
             std::size_t kept = 0;
             for (std::uint32_t f : fan)
                 if (renamed[f] != kRemoved) fan[kept++] = renamed[f];
-            fan.resize(kept);
+            vertexFaces_.truncate(v, kept);
         }
     });
 }
@@ -557,14 +551,11 @@ std::size_t TriangleAssembly::turnOverUpsideDownFaces() {
             if (against(nf) == 3 || against(ng) == 3) continue;
             faces_[f] = nf;
             faces_[g] = ng;
-            auto drop = [&](std::uint32_t v, std::uint32_t face) {
-                auto& fan = vertexFaces_[v];
-                fan.erase(std::find(fan.begin(), fan.end(), face));
-            };
+            auto drop = [&](std::uint32_t v, std::uint32_t face) { vertexFaces_.erase(v, face); };
             drop(a, g);
             drop(b, f);
-            vertexFaces_[c].push_back(g);
-            vertexFaces_[d].push_back(f);
+            vertexFaces_.push(c, g);
+            vertexFaces_.push(d, f);
             ++turned;
             break;
         }
@@ -767,7 +758,7 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
     if (inserted != patch.size()) {
         for (std::size_t i = 0; i < inserted; ++i) {
             const Triangle t = faces_.back();
-            for (std::uint32_t w : t) vertexFaces_[w].pop_back();
+            for (std::uint32_t w : t) vertexFaces_.pop(w);
             faces_.pop_back();
             facePass_.pop_back();
         }

@@ -17,6 +17,7 @@
 #include "mesh/indexed_mesh.h"
 #include "mesh/orientation.h"
 #include "reconstruction/local_delaunay.h"
+#include "reconstruction/vertex_fans.h"
 
 namespace lithoscan {
 
@@ -106,7 +107,7 @@ private:
     std::vector<std::uint32_t> overlapping_;  // faces on the edges of a patch that only fits turned over
     std::vector<std::uint32_t> blockers_;  // faces in the way of a gap's patch (closeLoop)
     std::uint8_t pass_ = 0;
-    std::vector<std::vector<std::uint32_t>> vertexFaces_;
+    VertexFans vertexFaces_;
     Counts counts_;
 };
 
