@@ -566,7 +566,12 @@ std::size_t TriangleAssembly::turnOverUpsideDownFaces() {
 std::size_t TriangleAssembly::closeGaps(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& gapEdges,
                                         std::size_t maxEdges, std::size_t seamMaxEdges,
                                         std::span<const std::uint8_t> seam) {
-    const std::size_t longest = std::max(maxEdges, seam.empty() ? 0 : seamMaxEdges);
+    const std::size_t seamLimit = std::max(maxEdges, seam.empty() ? 0 : seamMaxEdges);
+    // A walk round a gap is followed to its end, however long: where two layers' borders
+    // touch every few vertices along a margin, one walk strings many small gaps together at
+    // the vertices they share, and each of those is closed on its own below. A walk longer
+    // than all the border edges together is broken.
+    const std::size_t longestWalk = gapEdges.size() + 1;
     // The half-edge of the gap that follows p -> q: rotate about q through the faces.
     auto nextGapVertex = [&](std::uint32_t p, std::uint32_t q) -> std::int64_t {
         std::int64_t f = faceWith(q, p);
@@ -587,6 +592,7 @@ std::size_t TriangleAssembly::closeGaps(const std::vector<std::pair<std::uint32_
     auto key = [](std::uint32_t a, std::uint32_t b) { return (static_cast<std::uint64_t>(a) << 32) | b; };
     std::size_t closed = 0;
     std::vector<std::uint32_t> loop;
+    std::vector<std::vector<std::uint32_t>> pieces;
     for (const auto& [s0, s1] : gapEdges) {
         if (used[key(s0, s1)]) continue;
         loop.assign({s0});
@@ -594,7 +600,7 @@ std::size_t TriangleAssembly::closeGaps(const std::vector<std::pair<std::uint32_
         std::uint32_t p = s0, q = s1;
         bool ok = true;
         while (q != s0) {
-            if (loop.size() > longest) {
+            if (loop.size() > longestWalk) {
                 ok = false;
                 break;
             }
@@ -605,7 +611,7 @@ std::size_t TriangleAssembly::closeGaps(const std::vector<std::pair<std::uint32_
                 break;
             }
             if (used[key(q, static_cast<std::uint32_t>(w))]) {
-                ok = false;  // a gap already walked from another of its edges (too long, say)
+                ok = false;  // a gap already walked from another of its edges
                 loop.clear();
                 break;
             }
@@ -613,19 +619,22 @@ std::size_t TriangleAssembly::closeGaps(const std::vector<std::pair<std::uint32_
             p = q;
             q = static_cast<std::uint32_t>(w);
         }
-        const bool onSeam = !seam.empty() && std::any_of(loop.begin(), loop.end(), [&](std::uint32_t v) { return seam[v] != 0; });
-        if (ok && !onSeam && loop.size() > maxEdges) ok = false;
         if (!ok || loop.size() < 3) {
-            if (loop.size() > maxEdges) ++counts_.loopsTooLong;
-            else if (!loop.empty()) ++counts_.loopsNotSimple;
+            if (!loop.empty()) ++counts_.loopsNotSimple;
             continue;
         }
         // A gap that touches itself at a vertex (two fans meet there) is split at that vertex
-        // into simple loops, each closed on its own.
-        std::vector<std::vector<std::uint32_t>> pieces;
+        // into simple loops, each closed on its own if it is small enough.
+        pieces.clear();
         splitAtRepeats(loop, pieces);
         for (const auto& piece : pieces) {
             if (piece.size() < 3) continue;
+            const bool onSeam =
+                !seam.empty() && std::any_of(piece.begin(), piece.end(), [&](std::uint32_t v) { return seam[v] != 0; });
+            if (piece.size() > (onSeam ? seamLimit : maxEdges)) {
+                ++counts_.loopsTooLong;
+                continue;
+            }
             if (closeLoop(piece)) ++closed;
         }
     }
@@ -772,14 +781,19 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
 void TriangleAssembly::splitAtRepeats(const std::vector<std::uint32_t>& walk,
                                       std::vector<std::vector<std::uint32_t>>& pieces) {
     // Cut out the innermost repeat first: a stack of the walk so far, and a piece each time a
-    // vertex comes round again.
+    // vertex comes round again (where each vertex stands in the stack, so that a long walk
+    // costs no more than its length).
     std::vector<std::uint32_t> stack;
+    std::unordered_map<std::uint32_t, std::size_t> at;
     for (std::uint32_t v : walk) {
-        auto it = std::find(stack.begin(), stack.end(), v);
-        if (it != stack.end()) {
-            pieces.emplace_back(it, stack.end());
-            stack.erase(it + 1, stack.end());
+        const auto it = at.find(v);
+        if (it != at.end()) {
+            const std::size_t from = it->second;
+            pieces.emplace_back(stack.begin() + static_cast<std::ptrdiff_t>(from), stack.end());
+            for (std::size_t i = from + 1; i < stack.size(); ++i) at.erase(stack[i]);
+            stack.resize(from + 1);
         } else {
+            at.emplace(v, stack.size());
             stack.push_back(v);
         }
     }

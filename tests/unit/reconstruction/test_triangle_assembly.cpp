@@ -67,3 +67,24 @@ TEST(TriangleAssembly, NoIslandsAreCutBesideASmallSurface) {
     s.grid(2, 2, {0, 0, 5});
     EXPECT_EQ(s.afterGapPass(), 800u + 8u);
 }
+
+TEST(TriangleAssembly, SmallGapsStrungTogetherAtVerticesAreEachClosed) {
+    // Six missing squares on a diagonal, each touching the next at a corner: one walk round
+    // them has 24 edges, more than the limit of 10, but each square is a gap of 4.
+    Scene s;
+    const int n = 12;
+    s.grid(n, n, {0, 0, 0});
+    auto missing = [&](int i, int j) { return i == j && i >= 3 && i < 9; };
+    std::vector<Triangle> kept;
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+            if (!missing(i, j)) {
+                kept.push_back(s.faces[2 * (j * n + i)]);
+                kept.push_back(s.faces[2 * (j * n + i) + 1]);
+            }
+    s.faces = kept;
+    TriangleAssembly a(s.points, std::vector<Eigen::Vector3f>(s.points.size(), Eigen::Vector3f::UnitZ()));
+    a.addFixedFaces(s.faces);
+    EXPECT_EQ(a.closeSmallLoops(10), 6u);
+    EXPECT_EQ(a.takeTriangles().size(), 2u * n * n);
+}
