@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <optional>
 
 #include <nanoflann.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 
 namespace lithoscan {
@@ -129,10 +131,18 @@ NeighborTable KnnIndex::allNeighbors(std::size_t k, const Progress& progress) co
     NeighborTable table;
     const std::size_t n = size();
     if (n < 2) return table;
-    k = std::min(k, n - 1);
-    table.k = k;
-    table.index.resize(n * k);
-    table.squaredDistance.resize(n * k);
+    table.k = std::min(k, n - 1);
+    table.index.resize(n * table.k);
+    table.squaredDistance.resize(n * table.k);
+    allNeighborsInto(table, progress);
+    return table;
+}
+
+void KnnIndex::allNeighborsInto(NeighborTable& table, const Progress& progress) const {
+    const std::size_t n = size(), k = table.k;
+    if (n < 2 || k == 0) return;
+    if (k > n - 1 || table.index.size() != n * k || table.squaredDistance.size() != n * k)
+        throw InvalidArgument("allNeighborsInto: the table is not sized for this index");
     const std::size_t chunk = 16384;
     for (std::size_t begin = 0; begin < n; begin += chunk * 8) {
         progress.throwIfCancelled();
@@ -156,7 +166,24 @@ NeighborTable KnnIndex::allNeighbors(std::size_t k, const Progress& progress) co
         });
         progress.report(static_cast<double>(end) / static_cast<double>(n), "neighbours");
     }
-    return table;
+}
+
+std::pair<KnnIndex, NeighborTable> indexWithNeighbors(std::span<const Eigen::Vector3f> points, std::size_t k,
+                                                      const Progress& progress) {
+    std::optional<KnnIndex> index;
+    NeighborTable table;
+    const std::size_t n = points.size();
+    tbb::parallel_invoke([&] { index.emplace(points); },
+                         [&] {
+                             if (n < 2) return;
+                             table.k = std::min(k, n - 1);
+                             table.index.resize(n * table.k);
+                             table.squaredDistance.resize(n * table.k);
+                             std::fill(table.index.begin(), table.index.end(), 0u);
+                             std::fill(table.squaredDistance.begin(), table.squaredDistance.end(), 0.f);
+                         });
+    index->allNeighborsInto(table, progress);
+    return {std::move(*index), std::move(table)};
 }
 
 namespace {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -17,12 +18,35 @@
 
 namespace lithoscan {
 
+// An allocator whose new elements are left uninitialised. A neighbour table is written in
+// parallel right after it is sized: its fresh pages, which the kernel has to clear when they are
+// first touched (slow on virtual machines), are then touched by all threads at once instead of
+// by one thread's zero-fill that the search would overwrite anyway.
+template <class T>
+struct UninitializedAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = UninitializedAllocator<U>;
+    };
+    UninitializedAllocator() noexcept = default;
+    template <class U>
+    UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+
 // k neighbours of every point of a cloud, flattened: neighbours of point i are
 // index[i*k .. i*k+k), nearest first; squaredDistance likewise.
 struct NeighborTable {
     std::size_t k = 0;
-    std::vector<std::uint32_t> index;
-    std::vector<float> squaredDistance;
+    std::vector<std::uint32_t, UninitializedAllocator<std::uint32_t>> index;
+    std::vector<float, UninitializedAllocator<float>> squaredDistance;
 
     std::size_t pointCount() const noexcept { return k ? index.size() / k : 0; }
     std::span<const std::uint32_t> neighbors(std::size_t i) const noexcept { return {index.data() + i * k, k}; }
@@ -65,11 +89,20 @@ public:
     // k neighbours of every indexed point, in parallel; the point itself is left out, so each
     // row holds its k nearest other points. k is clamped to size() - 1.
     NeighborTable allNeighbors(std::size_t k, const Progress& progress = {}) const;
+    // The same into a table whose k is set and whose arrays are sized for every point already.
+    void allNeighborsInto(NeighborTable& table, const Progress& progress = {}) const;
 
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
+
+// KnnIndex(points) and its allNeighbors(k). nanoflann builds the tree on one thread; the table's
+// pages, 8 bytes a neighbour of fresh memory that the kernel has to clear as they are first
+// touched (on this project's virtual machine at about 0.5 GB/s), are touched on another
+// meanwhile instead of during the search.
+std::pair<KnnIndex, NeighborTable> indexWithNeighbors(std::span<const Eigen::Vector3f> points, std::size_t k,
+                                                      const Progress& progress = {});
 
 // The k nearest neighbours of every point of `subset` among the subset's own points, with
 // rows in the subset's order and neighbours as positions in `subset` (a table as from a

@@ -104,8 +104,9 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     for (std::size_t i = 0; i < cloud.size(); ++i) input[i] = cloud.position(order[i]);
     // Step 1 once for the whole cloud: the duplicates and the mean spacing come from it, and so
     // do the neighbours of every pass (a layer's rows are filtered from it, subsetNeighbors).
-    std::optional<KnnIndex> index(std::in_place, std::span<const Eigen::Vector3f>(input));
-    NeighborTable knn = index->allNeighbors(o.k, progress.sub(0.0, 0.1));
+    auto built = indexWithNeighbors(input, o.k, progress.sub(0.0, 0.1));
+    std::optional<KnnIndex> index(std::move(built.first));
+    NeighborTable knn = std::move(built.second);
     const float tolerance = o.duplicateTolerance * static_cast<float>(meanSpacing(knn));
     std::vector<std::uint32_t> kept;
     kept.reserve(input.size());

@@ -150,6 +150,41 @@ TEST(KnnIndex, SubsetNeighboursOfScatteredMembersAreTheSubsetsOwn) {
     expectSameAsOwnIndex(c, sparse, 8);
 }
 
+TEST(KnnIndex, SubsetNeighboursOfMembersStrandedAmongOthers) {
+    // A layer's points on the other side of a blade: three members on a plane 40 spacings away
+    // from the rest of their subset, among points of the other subset. Their members are beyond
+    // any widened search of the whole cloud's rows and are measured against every member.
+    PointCloud c;
+    std::vector<std::uint32_t> subset;
+    for (int j = 0; j < 40; ++j)
+        for (int i = 0; i < 40; ++i) {
+            subset.push_back(static_cast<std::uint32_t>(c.size()));
+            c.addPoint({float(i), float(j), 0.f});
+            if (i == 20 && j >= 19 && j <= 21) subset.push_back(static_cast<std::uint32_t>(c.size()));
+            c.addPoint({float(i) + 0.5f, float(j) + 0.5f, 40.f});
+        }
+    std::sort(subset.begin(), subset.end());
+    expectSameAsOwnIndex(c, subset, 8);
+}
+
+TEST(KnnIndex, IndexWithNeighboursIsTheIndexAndItsTable) {
+    const PointCloud c = randomCloud(3000, 8);
+    std::vector<Eigen::Vector3f> pts;
+    for (std::size_t i = 0; i < c.size(); ++i) pts.push_back(c.position(i));
+    const auto [index, table] = indexWithNeighbors(pts, 10);
+    const NeighborTable want = KnnIndex(c).allNeighbors(10);
+    EXPECT_EQ(index.size(), c.size());
+    EXPECT_EQ(table.k, want.k);
+    EXPECT_TRUE(std::equal(table.index.begin(), table.index.end(), want.index.begin(), want.index.end()));
+    EXPECT_TRUE(std::equal(table.squaredDistance.begin(), table.squaredDistance.end(), want.squaredDistance.begin(),
+                           want.squaredDistance.end()));
+    NeighborTable wrong;
+    wrong.k = 10;
+    wrong.index.resize(5);
+    wrong.squaredDistance.resize(5);
+    EXPECT_THROW(index.allNeighborsInto(wrong), InvalidArgument);
+}
+
 TEST(KnnIndex, SubsetNeighboursClampKAndRejectAForeignTable) {
     const PointCloud c = randomCloud(100, 5);
     const KnnIndex index(c);
