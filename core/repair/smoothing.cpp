@@ -38,30 +38,29 @@ void keepUnfolded(const std::vector<Eigen::Vector3f>& before, std::vector<Eigen:
 }  // namespace
 
 std::vector<std::vector<std::uint32_t>> vertexNeighbours(std::size_t n, std::span<const Triangle> faces) {
+    const Adjacency adj = adjacency(n, faces);
     std::vector<std::vector<std::uint32_t>> nb(n);
-    for (const Triangle& t : faces)
-        for (int k = 0; k < 3; ++k) {
-            nb[t[k]].push_back(t[(k + 1) % 3]);
-            nb[t[k]].push_back(t[(k + 2) % 3]);
-        }
-    for (auto& v : nb) {
-        std::sort(v.begin(), v.end());
-        v.erase(std::unique(v.begin(), v.end()), v.end());
-    }
+    for (std::size_t v = 0; v < n; ++v) nb[v].assign(adj.of(v).begin(), adj.of(v).end());
     return nb;
 }
 
 void laplacianSmooth(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces,
                      std::span<const std::uint8_t> free, int iterations, float lambda) {
     if (iterations <= 0) return;
-    const auto nb = vertexNeighbours(points.size(), faces);
+    laplacianSmooth(points, faces, adjacency(points.size(), faces), free, iterations, lambda);
+}
+
+void laplacianSmooth(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces, const Adjacency& nb,
+                     std::span<const std::uint8_t> free, int iterations, float lambda) {
+    if (iterations <= 0) return;
     std::vector<Eigen::Vector3f> next = points;
     for (int it = 0; it < iterations; ++it) {
         for (std::size_t v = 0; v < points.size(); ++v) {
-            if (!free[v] || nb[v].empty()) continue;
+            const auto around = nb.of(v);
+            if (!free[v] || around.empty()) continue;
             Eigen::Vector3f mean = Eigen::Vector3f::Zero();
-            for (std::uint32_t w : nb[v]) mean += points[w];
-            mean /= static_cast<float>(nb[v].size());
+            for (std::uint32_t w : around) mean += points[w];
+            mean /= static_cast<float>(around.size());
             next[v] = points[v] + lambda * (mean - points[v]);
         }
         keepUnfolded(points, next, faces, free);
@@ -72,37 +71,63 @@ void laplacianSmooth(std::vector<Eigen::Vector3f>& points, std::span<const Trian
 
 bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces,
                      std::span<const std::uint8_t> free) {
+    return fairBiLaplacian(points, faces, adjacency(points.size(), faces), free);
+}
+
+bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces, const Adjacency& nb,
+                     std::span<const std::uint8_t> free) {
     const std::size_t n = points.size();
-    const auto nb = vertexNeighbours(n, faces);
     std::vector<int> unknown(n, -1);
     int nu = 0;
     for (std::size_t v = 0; v < n; ++v)
         if (free[v]) unknown[v] = nu++;
     if (nu == 0) return true;
-    // Rows of L^2 for the free vertices: (L^2)_ij = sum_k L_ik L_kj with L = D - A.
-    using Triplet = Eigen::Triplet<double>;
-    std::vector<Triplet> a;
+    // Rows of L^2 for the free vertices: (L^2)_ij = sum_k L_ik L_kj with L = D - A, i.e.
+    // row i of L^2 = deg(i) * row i of L - sum over neighbours k of row k of L. Each row is
+    // gathered in a dense accumulator (only its touched entries are read and reset) and
+    // written straight into the compressed matrix: L^2 is symmetric, so row i is column i.
+    // No triplet list, no second copy.
+    std::vector<double> acc(n, 0.0);
+    std::vector<std::uint8_t> seen(n, 0);
+    std::vector<std::uint32_t> touched;
+    std::vector<int> outer(static_cast<std::size_t>(nu) + 1, 0);
+    std::vector<int> inner;
+    std::vector<double> value;
+    inner.reserve(static_cast<std::size_t>(nu) * 20);
+    value.reserve(static_cast<std::size_t>(nu) * 20);
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nu, 3);
-    std::vector<std::pair<std::uint32_t, double>> row;
+    std::vector<std::pair<int, double>> row;
     for (std::size_t i = 0; i < n; ++i) {
         if (unknown[i] < 0) continue;
-        row.clear();
-        auto addL = [&](std::uint32_t k, double w) {  // w * row k of L
-            row.emplace_back(k, w * static_cast<double>(nb[k].size()));
-            for (std::uint32_t j : nb[k]) row.emplace_back(j, -w);
+        touched.clear();
+        auto add = [&](std::uint32_t j, double w) {
+            if (!seen[j]) seen[j] = 1, touched.push_back(j);
+            acc[j] += w;
         };
-        addL(static_cast<std::uint32_t>(i), static_cast<double>(nb[i].size()));
-        for (std::uint32_t k : nb[i]) addL(k, -1.0);
-        for (const auto& [j, w] : row) {
-            if (unknown[j] >= 0) {
-                a.emplace_back(unknown[i], unknown[j], w);
-            } else {
-                rhs.row(unknown[i]) -= w * points[j].cast<double>().transpose();
-            }
+        auto addL = [&](std::uint32_t k, double w) {  // w * row k of L
+            const auto around = nb.of(k);
+            add(k, w * static_cast<double>(around.size()));
+            for (std::uint32_t j : around) add(j, -w);
+        };
+        const auto around = nb.of(i);
+        addL(static_cast<std::uint32_t>(i), static_cast<double>(around.size()));
+        for (std::uint32_t k : around) addL(k, -1.0);
+        row.clear();
+        Eigen::Vector3d b = Eigen::Vector3d::Zero();
+        for (std::uint32_t j : touched) {
+            const double w = acc[j];
+            acc[j] = 0.0;
+            seen[j] = 0;
+            if (unknown[j] >= 0) row.emplace_back(unknown[j], w);
+            else b -= w * points[j].cast<double>();
         }
+        rhs.row(unknown[i]) = b.transpose();
+        std::sort(row.begin(), row.end());
+        for (const auto& [j, w] : row) inner.push_back(j), value.push_back(w);
+        outer[static_cast<std::size_t>(unknown[i]) + 1] = static_cast<int>(inner.size());
     }
-    Eigen::SparseMatrix<double> m(nu, nu);
-    m.setFromTriplets(a.begin(), a.end());
+    const Eigen::Map<const Eigen::SparseMatrix<double>> m(nu, nu, static_cast<Eigen::Index>(inner.size()), outer.data(),
+                                                          inner.data(), value.data());
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(m);
     if (solver.info() != Eigen::Success) return false;
     const Eigen::MatrixXd x = solver.solve(rhs);
@@ -113,6 +138,30 @@ bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Trian
     keepUnfolded(points, faired, faces, free);
     points.swap(faired);
     return true;
+}
+
+Adjacency adjacency(std::size_t n, std::span<const Triangle> faces) {
+    // Both directions of every edge, sorted and without repeats: a flat table, one
+    // allocation per array instead of one per vertex.
+    std::vector<std::uint64_t> pairs;
+    pairs.reserve(6 * faces.size());
+    for (const Triangle& t : faces)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint64_t a = t[k], b = t[(k + 1) % 3];
+            pairs.push_back(a << 32 | b);
+            pairs.push_back(b << 32 | a);
+        }
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    Adjacency adj;
+    adj.start.assign(n + 1, 0);
+    adj.neighbour.resize(pairs.size());
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+        ++adj.start[(pairs[i] >> 32) + 1];
+        adj.neighbour[i] = static_cast<std::uint32_t>(pairs[i] & 0xffffffffu);
+    }
+    for (std::size_t v = 0; v < n; ++v) adj.start[v + 1] += adj.start[v];
+    return adj;
 }
 
 }  // namespace lithoscan

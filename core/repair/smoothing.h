@@ -18,12 +18,24 @@
 
 namespace lithoscan {
 
-// Vertices joined to each vertex by an edge of `faces`, sorted, no repeats.
+// Vertices joined to each vertex by an edge of `faces`, sorted, no repeats, in CSR form:
+// the neighbours of v are neighbour[start[v] .. start[v+1]).
+struct Adjacency {
+    std::vector<std::uint32_t> start, neighbour;
+    std::span<const std::uint32_t> of(std::size_t v) const noexcept {
+        return {neighbour.data() + start[v], neighbour.data() + start[v + 1]};
+    }
+};
+Adjacency adjacency(std::size_t vertexCount, std::span<const Triangle> faces);
+// The same as one list per vertex.
 std::vector<std::vector<std::uint32_t>> vertexNeighbours(std::size_t vertexCount, std::span<const Triangle> faces);
 
 // `iterations` Jacobi steps of the uniform Laplacian x <- x + lambda (mean(neighbours) - x) on
 // the vertices with free[v] set; the others stay where they are.
 void laplacianSmooth(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces,
+                     std::span<const std::uint8_t> free, int iterations, float lambda = 0.5f);
+// The same with the adjacency of `faces` given (built once for smoothing and fairing).
+void laplacianSmooth(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces, const Adjacency& adjacency,
                      std::span<const std::uint8_t> free, int iterations, float lambda = 0.5f);
 
 // Places the free vertices where the graph bi-Laplacian (L = D - A, applied twice) vanishes,
@@ -31,6 +43,8 @@ void laplacianSmooth(std::vector<Eigen::Vector3f>& points, std::span<const Trian
 // in `faces` (for hole filling: the faces at the border vertices). Returns false and changes
 // nothing when the system cannot be solved (a free part that touches no fixed vertex).
 bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces,
+                     std::span<const std::uint8_t> free);
+bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces, const Adjacency& adjacency,
                      std::span<const std::uint8_t> free);
 
 }  // namespace lithoscan
