@@ -36,11 +36,23 @@ inline void addFillHolesFlags(CLI::App& cmd, FillHolesFlags& f, bool prefixed) {
 }
 
 inline nlohmann::json fillReportToJson(const HoleFillingReport& r) {
+    nlohmann::json open = nlohmann::json::array();
+    for (const auto& h : r.leftOpen)
+        open.push_back({{"edges", h.edges},
+                        {"perimeter_mm", h.perimeter},
+                        {"diameter_mm", h.diameter},
+                        {"rounds", h.rounds},
+                        {"open_loops", h.openLoops},
+                        {"open_edges", h.openEdges},
+                        {"given_up", h.gaveUp},
+                        {"reason", h.reason}});
     return {
         {"holes_found", r.holesFound},
         {"holes_filled", r.holesFilled},
         {"holes_too_large", r.holesTooLarge},
         {"holes_left_open", r.holesLeftOpen},
+        {"holes_given_up", r.holesGivenUp},
+        {"left_open", open},
         {"nested_loops", r.nestedLoops},
         {"band_loops", r.bandLoops},
         {"new_points", r.newPoints},

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <numeric>
 
 #include <Eigen/Geometry>
@@ -175,7 +176,34 @@ HoleFillingReport fillHoles(IndexedMesh& mesh, const HoleFillingOptions& options
     mesh.triangles.reserve(firstNewFace + addedFaces);
     mesh.faceLabels.reserve(firstNewFace + addedFaces);
     if (!mesh.hasFaceLabels()) mesh.faceLabels.assign(firstNewFace, kLabelNone);
-    for (const HolePatch& p : patches) {
+    for (std::size_t i = 0; i < patches.size(); ++i) {
+        const HolePatch& p = patches[i];
+        if (!p.closed()) {
+            const Hole& h = holes[chosen[i]];
+            HoleFillingReport::OpenHole o;
+            o.edges = h.edges();
+            o.perimeter = h.perimeter;
+            o.diameter = h.diameter;
+            o.rounds = p.rounds;
+            o.gaveUp = p.gaveUp;
+            char why[240];
+            if (p.gaveUp) {
+                ++report.holesGivenUp;
+                o.openLoops = p.openLoopsAtGiveUp;
+                o.openEdges = p.openEdgesAtGiveUp;
+                std::snprintf(why, sizeof why,
+                              "given up after round %zu: the border still open had grown to %zu edges in %zu loops, %.1f "
+                              "times the hole's %zu (no disc-shaped patch fits this loop); left as it was",
+                              p.rounds, p.openEdgesAtGiveUp, p.openLoopsAtGiveUp,
+                              static_cast<double>(p.openEdgesAtGiveUp) / static_cast<double>(h.edges()), h.edges());
+            } else {
+                o.openLoops = p.leftOpen;
+                std::snprintf(why, sizeof why, "%zu loops still open inside the patch after %zu rounds and the closing", p.leftOpen,
+                              p.rounds);
+            }
+            o.reason = why;
+            report.leftOpen.push_back(std::move(o));
+        }
         const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
         for (const auto& q : p.newPoints) mesh.vertices.addPoint(q);
         for (Triangle t : p.faces) {

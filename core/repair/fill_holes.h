@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "base/progress.h"
@@ -46,6 +47,19 @@ struct HoleFillingReport {
     std::size_t bandLoops = 0;
     std::size_t newPoints = 0, newTriangles = 0;
     double seconds = 0;
+    // Of holesLeftOpen: holes given up after a round whose open border grew to several times
+    // the hole's (HolePatchOptions::maxOpenGrowth). They are left as they were, with no patch.
+    std::size_t holesGivenUp = 0;
+    // Every hole within the limit that is still open, and why.
+    struct OpenHole {
+        std::size_t edges = 0;
+        double perimeter = 0, diameter = 0;  // mm
+        std::size_t rounds = 0;
+        std::size_t openLoops = 0, openEdges = 0;  // given up: what the rounds had left open
+        bool gaveUp = false;
+        std::string reason;
+    };
+    std::vector<OpenHole> leftOpen;
 };
 
 // Fills the holes of a mesh whose faces are consistently oriented (as reconstruction makes

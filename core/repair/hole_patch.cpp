@@ -335,7 +335,25 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     for (int round = 0; round < o.maxRounds && progressed && !loops.empty(); ++round) {
         ++out.rounds;
         progressed = fillRound(local, loops, o, false) > 0;
-        if (progressed) loops = innerLoops(local), current = true;
+        if (!progressed) break;
+        loops = innerLoops(local), current = true;
+        // Fail fast: rounds that close a hole shrink what is left open. When the border still
+        // open has grown to several times the hole's own, the patch is breaking up (couples
+        // across a loop that bounds no disc: a long winding gap, a loop round a thin margin),
+        // and the next rounds would only add points to more and longer loops. Give up now,
+        // leave the hole as it was.
+        std::size_t openEdges = 0;
+        for (const auto& l : loops) openEdges += l.size();
+        if (o.maxOpenGrowth > 0 && static_cast<double>(openEdges) > o.maxOpenGrowth * static_cast<double>(hole.loop.size())) {
+            HolePatch gaveUp;
+            gaveUp.rounds = out.rounds;
+            gaveUp.creases = out.creases;
+            gaveUp.leftOpen = 1;
+            gaveUp.gaveUp = true;
+            gaveUp.openEdgesAtGiveUp = openEdges;
+            gaveUp.openLoopsAtGiveUp = loops.size();
+            return gaveUp;
+        }
     }
     if (!current) loops = innerLoops(local);
     if (!loops.empty()) {
@@ -347,8 +365,10 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     std::vector<std::uint8_t> free(local.pts.size(), 0);
     for (std::size_t v = 0; v < local.pts.size(); ++v)
         free[v] = local.global[v] == kNone && (v >= crease.size() || !crease[v]) ? 1 : 0;
-    laplacianSmooth(local.pts, local.faces, free, o.smoothingIterations);
-    if (o.fair) fairBiLaplacian(local.pts, local.faces, free);
+    // One adjacency for both (the faces do not change any more).
+    const Adjacency adj = adjacency(local.pts.size(), local.faces);
+    laplacianSmooth(local.pts, local.faces, adj, free, o.smoothingIterations);
+    if (o.fair) fairBiLaplacian(local.pts, local.faces, adj, free);
 
     // New points that no face took are dropped (they would be isolated vertices).
     std::vector<std::uint8_t> used(local.pts.size(), 0);

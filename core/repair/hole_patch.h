@@ -37,6 +37,9 @@ struct HolePatchOptions {
     std::size_t closeGapsUpTo = 12;  // gaps of at most this many edges: minimum-area closing
     int maxRounds = 8;               // rounds of coupling and triangulation of what is left open
     std::size_t finalCloseUpTo = 400;  // after the rounds: minimum-area closing of gaps up to this
+    // Fail fast: when after a round the border still open has more edges than this times the
+    // hole's own, the hole is given up (left as it was, no patch; 0: never).
+    double maxOpenGrowth = 3.0;
     int smoothingIterations = 3;     // Laplacian steps on the new points, border fixed (paper)
     bool fair = false;               // bi-Laplacian fairing against the surroundings (beyond the paper)
     bool keepCreases = true;         // carry a sharp edge across the hole (hole_crease.h)
@@ -51,6 +54,9 @@ struct HolePatch {
     std::size_t rounds = 0;       // rounds of coupling and triangulation
     std::size_t leftOpen = 0;     // border loops still open inside the patch
     std::size_t creases = 0;      // sharp edges carried across the hole
+    // Given up (maxOpenGrowth): no points, no faces; the hole stays as it was.
+    bool gaveUp = false;
+    std::size_t openEdgesAtGiveUp = 0, openLoopsAtGiveUp = 0;
     bool closed() const noexcept { return leftOpen == 0; }
 };
 

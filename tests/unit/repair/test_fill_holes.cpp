@@ -441,6 +441,49 @@ TEST(FillHoles, ManyHolesOfDifferentSizesAndShapes) {
     EXPECT_LE(r.patch.maxDistance, 2 * kScanSpacing);
 }
 
+TEST(FillHoles, AHoleWhoseOpenBorderGrowsIsGivenUpAndLeftAsItWas) {
+    // Fail fast (the board's knife, whose 1,566-edge loop along the margin took 8 rounds and
+    // seconds and was left open with 52k new points in 2,600 loops): a hole is given up after
+    // a round that leaves more open border than maxOpenGrowth times its own, and stays as it
+    // was. The ball across the arrowhead's edge takes more than one round (the crease splits
+    // it: the other face is the next round's), so with the threshold at zero it is given up;
+    // with the default it is filled.
+    synth::ToolOptions to;
+    to.type = synth::ToolType::Arrowhead;
+    to.length = 45.0;
+    to.targetEdge = 0.22;
+    to.maxFaces = 100000000;
+    const synth::StoneTool tool = synth::makeStoneTool(to);
+    IndexedMesh mesh = tool.mesh.clone();
+    ASSERT_GT(cutFaces(mesh, ball(sharpestEdge(tool).position, 1.5f)), 100u);
+    const std::vector<Hole> before = findHoles(mesh);
+    ASSERT_EQ(before.size(), 1u);
+    HoleFillingOptions o;
+    o.patch.maxOpenGrowth = 1e-9;
+    IndexedMesh given = mesh.clone();
+    const HoleFillingReport r = fillHoles(given, o);
+    EXPECT_EQ(r.holesFound, 1u);
+    ASSERT_EQ(r.holesGivenUp, 1u);
+    EXPECT_EQ(r.holesLeftOpen, 1u);
+    EXPECT_EQ(r.holesFilled, 0u);
+    ASSERT_EQ(r.leftOpen.size(), 1u);
+    EXPECT_TRUE(r.leftOpen[0].gaveUp);
+    EXPECT_EQ(r.leftOpen[0].edges, before[0].edges());
+    EXPECT_GT(r.leftOpen[0].openEdges, 0u);
+    EXPECT_NE(r.leftOpen[0].reason.find("given up"), std::string::npos);
+    // Left as it was: no point, no face, the same loop.
+    EXPECT_EQ(r.newPoints, 0u);
+    EXPECT_EQ(given.vertices.size(), mesh.vertices.size());
+    EXPECT_EQ(given.triangles.size(), mesh.triangles.size());
+    const std::vector<Hole> after = findHoles(given);
+    ASSERT_EQ(after.size(), 1u);
+    EXPECT_EQ(after[0].loop, before[0].loop);
+    // With the default threshold the same hole is filled.
+    const Outcome filled = fillAndCheck(tool.mesh, tool.mesh, mesh.clone(), 1, {}, 0.02f);
+    EXPECT_EQ(filled.report.holesGivenUp, 0u);
+    EXPECT_TRUE(filled.report.leftOpen.empty());
+}
+
 TEST(FillHoles, LimitLeavesTheUnscannedUndersideOpen) {
     const ScannedTool& tool = arrowhead();
     IndexedMesh mesh = tool.mesh.clone();
