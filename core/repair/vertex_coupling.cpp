@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include <Eigen/Eigenvalues>
 
@@ -47,34 +46,73 @@ private:
     float lo_ = 0, h_ = 1;
 };
 
-// The growing new point set of step (5), hashed in cells of the sphere's radius.
+// The growing new point set of step (5), hashed in cells of the sphere's radius: an
+// open-addressing table of cells (linear probing), each the head of a list of points threaded
+// through one array. No allocation per cell.
 class SphereRule {
 public:
-    explicit SphereRule(float radius) : r_(radius), r2_(radius * radius) {}
+    SphereRule(float radius, std::size_t expected) : r_(radius), r2_(radius * radius) {
+        std::size_t cap = 64;
+        while (cap < 2 * expected) cap *= 2;
+        key_.assign(cap, kEmpty);
+        head_.assign(cap, kEnd);
+        pts_.reserve(expected);
+        next_.reserve(expected);
+    }
     void add(const Eigen::Vector3f& p) {
-        cells_[key(cell(p.x()), cell(p.y()), cell(p.z()))].push_back(p);
+        if (2 * (used_ + 1) > key_.size()) grow();
+        const std::size_t s = slot(key(cell(p.x()), cell(p.y()), cell(p.z())));
+        if (key_[s] == kEmpty) ++used_;
+        key_[s] = key(cell(p.x()), cell(p.y()), cell(p.z()));
+        next_.push_back(head_[s]);
+        head_[s] = static_cast<std::uint32_t>(pts_.size());
+        pts_.push_back(p);
     }
     bool empty(const Eigen::Vector3f& p) const {
         const std::int64_t cx = cell(p.x()), cy = cell(p.y()), cz = cell(p.z());
         for (std::int64_t dx = -1; dx <= 1; ++dx)
             for (std::int64_t dy = -1; dy <= 1; ++dy)
                 for (std::int64_t dz = -1; dz <= 1; ++dz) {
-                    const auto it = cells_.find(key(cx + dx, cy + dy, cz + dz));
-                    if (it == cells_.end()) continue;
-                    for (const auto& q : it->second)
-                        if ((q - p).squaredNorm() < r2_) return false;
+                    const std::size_t s = slot(key(cx + dx, cy + dy, cz + dz));
+                    if (key_[s] == kEmpty) continue;
+                    for (std::uint32_t i = head_[s]; i != kEnd; i = next_[i])
+                        if ((pts_[i] - p).squaredNorm() < r2_) return false;
                 }
         return true;
     }
 
 private:
+    static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
+    static constexpr std::uint32_t kEnd = UINT32_MAX;
     std::int64_t cell(float x) const { return static_cast<std::int64_t>(std::floor(x / r_)); }
     static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
         return (static_cast<std::uint64_t>(x & 0x1fffff) << 42) | (static_cast<std::uint64_t>(y & 0x1fffff) << 21) |
                static_cast<std::uint64_t>(z & 0x1fffff);
     }
+    // The cell's slot, or the empty slot where it would go.
+    std::size_t slot(std::uint64_t k) const {
+        const std::size_t mask = key_.size() - 1;
+        std::size_t s = static_cast<std::size_t>((k * 0x9e3779b97f4a7c15ull) >> 20) & mask;
+        while (key_[s] != kEmpty && key_[s] != k) s = (s + 1) & mask;
+        return s;
+    }
+    void grow() {
+        std::vector<std::uint64_t> keys(2 * key_.size(), kEmpty);
+        std::vector<std::uint32_t> heads(keys.size(), kEnd);
+        keys.swap(key_);
+        heads.swap(head_);
+        for (std::size_t i = 0; i < keys.size(); ++i)
+            if (keys[i] != kEmpty) {
+                const std::size_t s = slot(keys[i]);
+                key_[s] = keys[i];
+                head_[s] = heads[i];
+            }
+    }
     float r_, r2_;
-    std::unordered_map<std::uint64_t, std::vector<Eigen::Vector3f>> cells_;
+    std::vector<std::uint64_t> key_;
+    std::vector<std::uint32_t> head_, next_;
+    std::vector<Eigen::Vector3f> pts_;
+    std::size_t used_ = 0;
 };
 
 }  // namespace
@@ -139,7 +177,7 @@ CouplingResult couplePoints(std::span<const Eigen::Vector3f> loop, const Couplin
     poly.reserve(m);
     for (const auto& p : loop) poly.push_back(plane.project(p));
     const PolygonTest polygon(std::move(poly), l);
-    SphereRule rule(options.sphereRadius * l);
+    SphereRule rule(options.sphereRadius * l, 4 * m);
     for (const auto& p : loop) rule.add(p);
     const auto couples = vertexCouples(m, r.initial);
     r.couples = couples.size();
