@@ -34,12 +34,6 @@ struct Local {
     }
 };
 
-std::uint64_t tripleKey(Triangle t) {
-    std::sort(t.begin(), t.end());
-    return (static_cast<std::uint64_t>(t[0]) << 42) | (static_cast<std::uint64_t>(t[1]) << 21) | t[2];
-}
-std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) { return (static_cast<std::uint64_t>(a) << 32) | b; }
-
 // Same cyclic order?
 bool sameTurn(const Triangle& a, const Triangle& b) {
     for (int k = 0; k < 3; ++k)
@@ -113,46 +107,74 @@ void borderFrames(const Local& local, const std::vector<std::uint32_t>& loop, st
     }
 }
 
+// Faces about each vertex of a small face set, in CSR form (a counting sort: no hashing, no
+// comparison sort).
+struct Fans {
+    std::vector<std::uint32_t> start, face;
+    void build(std::size_t n, std::span<const Triangle> a, std::span<const Triangle> b = {}) {
+        start.assign(n + 1, 0);
+        for (const Triangle& t : a)
+            for (std::uint32_t v : t) ++start[v + 1];
+        for (const Triangle& t : b)
+            for (std::uint32_t v : t) ++start[v + 1];
+        for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+        face.resize(start[n]);
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        std::uint32_t f = 0;
+        for (const Triangle& t : a) {
+            for (std::uint32_t v : t) face[fill[v]++] = f;
+            ++f;
+        }
+        for (const Triangle& t : b) {
+            for (std::uint32_t v : t) face[fill[v]++] = f;
+            ++f;
+        }
+    }
+    std::span<const std::uint32_t> of(std::uint32_t v) const { return {face.data() + start[v], face.data() + start[v + 1]}; }
+};
+
+bool hasVertex(const Triangle& t, std::uint32_t v) { return t[0] == v || t[1] == v || t[2] == v; }
+bool runs(const Triangle& t, std::uint32_t a, std::uint32_t b) {
+    return (t[0] == a && t[1] == b) || (t[1] == a && t[2] == b) || (t[2] == a && t[0] == b);
+}
+
 // The faces of the assembly that are new, turned to agree with the existing faces they join,
 // and without any that would give an edge a third face or run a half-edge twice.
 std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
-    // Sorted keys and binary searches: these sets are small, and hashing them cost more than
-    // the triangulation.
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> existing(local.faces.size());
-    for (std::uint32_t f = 0; f < local.faces.size(); ++f) existing[f] = {tripleKey(local.faces[f]), f};
-    std::sort(existing.begin(), existing.end());
+    // Everything by the faces about each vertex (these sets are small, and sorting or hashing
+    // their edges cost more than the triangulation).
+    const std::size_t n = local.pts.size();
+    const std::span<const Triangle> before(local.faces);
+    Fans fans;
+    fans.build(n, before);
     auto existingFace = [&](const Triangle& t) -> std::int64_t {
-        const std::uint64_t k = tripleKey(t);
-        const auto it = std::lower_bound(existing.begin(), existing.end(), std::pair<std::uint64_t, std::uint32_t>{k, 0});
-        return it != existing.end() && it->first == k ? std::int64_t(it->second) : -1;
+        if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) return -1;
+        for (std::uint32_t f : fans.of(t[0]))
+            if (hasVertex(before[f], t[1]) && hasVertex(before[f], t[2])) return f;
+        return -1;
     };
+    std::vector<std::int64_t> old(all.size());
+    for (std::uint32_t f = 0; f < all.size(); ++f) old[f] = existingFace(all[f]);
     // Components of the assembly's faces across edges of two faces.
+    Fans allFans;
+    allFans.build(n, all);
     std::vector<std::uint32_t> parent(all.size());
     std::iota(parent.begin(), parent.end(), 0u);
     auto find = [&](std::uint32_t x) {
         while (parent[x] != x) x = parent[x] = parent[parent[x]];
         return x;
     };
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;
-    edges.reserve(3 * all.size());
     for (std::uint32_t f = 0; f < all.size(); ++f)
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t a = all[f][k], b = all[f][(k + 1) % 3];
-            edges.emplace_back(edgeKey(std::min(a, b), std::max(a, b)), f);
+            std::uint32_t other = UINT32_MAX, count = 0;
+            for (std::uint32_t g : allFans.of(a))
+                if (g != f && hasVertex(all[g], b)) other = g, ++count;
+            if (count == 1 && other > f) parent[find(f)] = find(other);
         }
-    std::sort(edges.begin(), edges.end());
-    for (std::size_t i = 0; i < edges.size();) {
-        std::size_t j = i + 1;
-        while (j < edges.size() && edges[j].first == edges[i].first) ++j;
-        if (j - i == 2) parent[find(edges[i].second)] = find(edges[i + 1].second);
-        i = j;
-    }
     std::vector<long> vote(all.size(), 0);  // per component root: agreeing minus disagreeing old faces
-    std::vector<std::int64_t> old(all.size());
-    for (std::uint32_t f = 0; f < all.size(); ++f) {
-        old[f] = existingFace(all[f]);
-        if (old[f] >= 0) vote[find(f)] += sameTurn(all[f], local.faces[static_cast<std::size_t>(old[f])]) ? 1 : -1;
-    }
+    for (std::uint32_t f = 0; f < all.size(); ++f)
+        if (old[f] >= 0) vote[find(f)] += sameTurn(all[f], before[static_cast<std::size_t>(old[f])]) ? 1 : -1;
     std::vector<Triangle> fresh;
     for (std::uint32_t f = 0; f < all.size(); ++f) {
         if (old[f] >= 0) continue;
@@ -164,29 +186,21 @@ std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
         fresh.push_back(t);
     }
     // Half-edges and edges over the old faces and the new: drop new faces on a fault.
-    std::vector<std::uint64_t> directed, undirected;
-    directed.reserve(3 * (local.faces.size() + fresh.size()));
-    undirected.reserve(directed.capacity());
-    auto count = [&](const Triangle& t) {
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-            directed.push_back(edgeKey(a, b));
-            undirected.push_back(edgeKey(std::min(a, b), std::max(a, b)));
-        }
-    };
-    for (const Triangle& t : local.faces) count(t);
-    for (const Triangle& t : fresh) count(t);
-    std::sort(directed.begin(), directed.end());
-    std::sort(undirected.begin(), undirected.end());
-    auto times = [](const std::vector<std::uint64_t>& keys, std::uint64_t k) {
-        const auto [lo, hi] = std::equal_range(keys.begin(), keys.end(), k);
-        return hi - lo;
-    };
+    Fans both;
+    both.build(n, before, fresh);
+    auto faceOf = [&](std::uint32_t g) -> const Triangle& { return g < before.size() ? before[g] : fresh[g - before.size()]; };
     auto faulty = [&](const Triangle& t) {
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-            if (a == b || times(directed, edgeKey(a, b)) > 1 || times(undirected, edgeKey(std::min(a, b), std::max(a, b))) > 2)
-                return true;
+            if (a == b) return true;
+            std::size_t directed = 0, undirected = 0;
+            for (std::uint32_t g : both.of(a)) {
+                const Triangle& u = faceOf(g);
+                if (!hasVertex(u, b)) continue;
+                ++undirected;
+                if (runs(u, a, b)) ++directed;
+            }
+            if (directed > 1 || undirected > 2) return true;
         }
         return false;
     };
