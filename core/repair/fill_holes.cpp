@@ -9,7 +9,6 @@
 #include <Eigen/Geometry>
 
 #include <tbb/parallel_for.h>
-#include <tbb/task_group.h>
 
 #include "repair/hole_band.h"
 #include "repair/hole_detection.h"
@@ -122,12 +121,7 @@ HoleFillingReport fillHoles(IndexedMesh& mesh, const HoleFillingOptions& options
     const auto start = std::chrono::steady_clock::now();
     HoleFillingReport report;
     progress.report(0.0, "finding holes");
-    // The border pass is one thread; meanwhile oneTBB may start its workers (in a fresh process
-    // that takes a millisecond or two), so that they are there when the holes are filled.
-    tbb::task_group warmUp;
-    warmUp.run([] {});
     const VertexFaces around = borderVertexFaces(mesh);
-    warmUp.wait();
     const std::vector<Hole> holes = findHoles(mesh, around);
     report.holesFound = holes.size();
     std::vector<std::size_t> chosen;
