@@ -39,18 +39,26 @@ VertexFaces borderVertexFaces(const IndexedMesh& mesh) {
     // One array the size of the mesh (the sums, then each border vertex's place in the table)
     // and passes over the faces, nothing else of the mesh's size: on a large mesh with small
     // holes this pass is most of hole filling's fixed cost, and fresh memory costs a page
-    // fault per 4 KiB.
+    // fault per 4 KiB: 32-bit sums, half the pages of 64-bit ones (in the benchmark's fresh
+    // child, 217k vertices: 435 faults and 7-9 ms without huge pages).
+    //
+    // Why 32 bits are enough: about a vertex with one gap in its fan the faces run in a chain,
+    // each face's "after" neighbour being the next face's "before" one, so the sum is
+    // h(last after) - h(first before), the two border neighbours: different vertices, and h is
+    // a bijection, so the sum is never zero (exact). Only a vertex with two or more gaps (loops
+    // touching at a vertex) can sum to zero, by a collision of probability 2^-32.
     const std::size_t nv = mesh.vertices.size(), nf = mesh.triangles.size();
-    auto hash = [](std::uint64_t x) {  // splitmix64's finaliser: a bijection that mixes all bits
-        x += 0x9e3779b97f4a7c15ull;
-        x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-        x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-        return x ^ (x >> 31);
+    auto hash = [](std::uint32_t x) {  // lowbias32 (C. Wellons): a bijection that mixes all bits
+        x ^= x >> 16;
+        x *= 0x7feb352du;
+        x ^= x >> 15;
+        x *= 0x846ca68bu;
+        return x ^ (x >> 16);
     };
-    std::vector<std::uint64_t> sum(nv, 0);
+    std::vector<std::uint32_t> sum(nv, 0);
     for (std::size_t f = 0; f < nf; ++f) {
         const Triangle& t = mesh.triangles[f];
-        const std::uint64_t h0 = hash(t[0]), h1 = hash(t[1]), h2 = hash(t[2]);
+        const std::uint32_t h0 = hash(t[0]), h1 = hash(t[1]), h2 = hash(t[2]);
         sum[t[0]] += h1 - h2;
         sum[t[1]] += h2 - h0;
         sum[t[2]] += h0 - h1;
@@ -59,13 +67,14 @@ VertexFaces borderVertexFaces(const IndexedMesh& mesh) {
     vf.sparse = true;
     for (std::size_t v = 0; v < nv; ++v)
         if (sum[v] != 0) vf.vertex.push_back(static_cast<std::uint32_t>(v));
-    // sum[v] becomes 1 + v's place among the border vertices (0: not on a border).
-    for (std::size_t i = 0; i < vf.vertex.size(); ++i) sum[vf.vertex[i]] = i + 1;
+    // sum[v] becomes 1 + v's place among the border vertices (0: not on a border; vertex
+    // indices are 32-bit, so the places fit).
+    for (std::size_t i = 0; i < vf.vertex.size(); ++i) sum[vf.vertex[i]] = static_cast<std::uint32_t>(i + 1);
     vf.start.assign(vf.vertex.size() + 1, 0);
     std::vector<std::uint32_t> near;  // faces at a border vertex, ascending
     for (std::size_t f = 0; f < nf; ++f) {
         const Triangle& t = mesh.triangles[f];
-        const std::uint64_t s0 = sum[t[0]], s1 = sum[t[1]], s2 = sum[t[2]];
+        const std::uint32_t s0 = sum[t[0]], s1 = sum[t[1]], s2 = sum[t[2]];
         if ((s0 | s1 | s2) == 0) continue;
         near.push_back(static_cast<std::uint32_t>(f));
         if (s0) ++vf.start[s0];
@@ -77,7 +86,7 @@ VertexFaces borderVertexFaces(const IndexedMesh& mesh) {
     std::vector<std::uint32_t> fill(vf.start.begin(), vf.start.end() - 1);
     for (std::uint32_t f : near)
         for (std::uint32_t v : mesh.triangles[f])
-            if (const std::uint64_t s = sum[v]) vf.face[fill[s - 1]++] = f;
+            if (const std::uint32_t s = sum[v]) vf.face[fill[s - 1]++] = f;
     return vf;
 }
 
