@@ -187,6 +187,17 @@ std::pair<KnnIndex, NeighborTable> indexWithNeighbors(std::span<const Eigen::Vec
 }
 
 namespace {
+// |q - p|^2 summed as nanoflann's L2 metric sums it (x, y, z in turn from the query), so that a
+// distance that a table left out and is measured again is the same float.
+float squaredDistanceAsSearched(const Eigen::Vector3f& q, const Eigen::Vector3f& p) {
+    float r = 0.f;
+    for (int i = 0; i < 3; ++i) {
+        const float d = q[i] - p[i];
+        r += d * d;
+    }
+    return r;
+}
+
 // The `count` nearest of `pts` to q by measuring every one, nearest first (ties by index, as a
 // k-d tree would give them in no particular order: any is right).
 void nearestByScan(std::span<const Eigen::Vector3f> pts, const Eigen::Vector3f& q, std::size_t count,
@@ -216,6 +227,14 @@ NeighborTable subsetNeighbors(const KnnIndex& index, const NeighborTable& all, s
     const std::size_t m = subset.size();
     if (m < 2) return table;
     if (all.pointCount() != index.size()) throw InvalidArgument("subsetNeighbors: the table is not the index's");
+    const bool measured = !all.squaredDistance.empty();
+    if (measured && all.squaredDistance.size() != all.index.size())
+        throw InvalidArgument("subsetNeighbors: the table's distances do not match its neighbours");
+    // Row g's j-th distance, from the table or measured again as the search measured it.
+    auto distance2 = [&](std::uint32_t g, std::size_t j) {
+        if (measured) return all.squaredDistance[g * all.k + j];
+        return squaredDistanceAsSearched(index.point(g), index.point(all.index[g * all.k + j]));
+    };
     k = std::min(k, m - 1);
     table.k = k;
     table.index.resize(m * k);
@@ -236,11 +255,10 @@ NeighborTable subsetNeighbors(const KnnIndex& index, const NeighborTable& all, s
                 float* outD2 = table.squaredDistance.data() + i * k;
                 std::size_t taken = 0;
                 const auto nb = all.neighbors(g);
-                const auto d2 = all.squaredDistances(g);
                 for (std::size_t j = 0; j < nb.size() && taken < k; ++j) {
                     if (local[nb[j]] == UINT32_MAX) continue;
                     outIdx[taken] = local[nb[j]];
-                    outD2[taken] = d2[j];
+                    outD2[taken] = distance2(g, j);
                     ++taken;
                 }
                 // Members are missing from the row (a point beside the subset's border): every
@@ -248,7 +266,7 @@ NeighborTable subsetNeighbors(const KnnIndex& index, const NeighborTable& all, s
                 // (sorted, so the first k members are the nearest); the few points whose members
                 // are farther still are searched below.
                 if (taken < k) {
-                    float reach = std::sqrt(d2.empty() ? 0.f : d2.back());
+                    float reach = std::sqrt(nb.empty() ? 0.f : distance2(g, nb.size() - 1));
                     if (!(reach > 0.f)) reach = std::sqrt(index.nearest(index.point(g)).squaredDistance);
                     for (int widen = 1; widen <= 3 && taken < k && reach > 0.f; ++widen) {
                         index.radius(index.point(g), reach * static_cast<float>(1 << widen), found);

@@ -110,6 +110,8 @@ std::pair<KnnIndex, NeighborTable> indexWithNeighbors(std::span<const Eigen::Vec
 // over every indexed point: a row whose nearest points include k members of the subset gives
 // them as they are, the few others (points beside the subset's border) are searched again in
 // `index` with more neighbours until k members are found. k is clamped to subset.size() - 1.
+// `all` may come without its distances (squaredDistance emptied to save memory): they are then
+// measured again, to the same values.
 NeighborTable subsetNeighbors(const KnnIndex& index, const NeighborTable& all, std::span<const std::uint32_t> subset,
                               std::size_t k, const Progress& progress = {});
 

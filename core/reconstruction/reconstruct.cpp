@@ -147,6 +147,12 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         useLayers = o.layers == LayerMode::On || needsLayers(split, o.slicing);
     }
     report.layersUsed = useLayers;
+    if (useLayers) {
+        // The layers' rows are filtered from step 1's table, which keeps its neighbours but not
+        // their distances from here on: subsetNeighbors measures the few it takes again, and the
+        // 4 bytes a neighbour are freed before the layers' own tables need fresh memory.
+        decltype(knn.squaredDistance)().swap(knn.squaredDistance);
+    }
     report.secondsLayers = since(t);
 
     TriangleAssembly assembly(pts, std::vector<Eigen::Vector3f>(n, Eigen::Vector3f::UnitZ()));

@@ -167,6 +167,27 @@ TEST(KnnIndex, SubsetNeighboursOfMembersStrandedAmongOthers) {
     expectSameAsOwnIndex(c, subset, 8);
 }
 
+TEST(KnnIndex, SubsetNeighboursOfATableWithoutDistancesAreTheSame) {
+    // The reconstruction drops the whole cloud's distances once it has taken layers: they are
+    // measured again, to the very same floats.
+    const PointCloud c = randomCloud(4000, 9);
+    const KnnIndex index(c);
+    const NeighborTable all = index.allNeighbors(12);
+    NeighborTable bare = all;
+    bare.squaredDistance.clear();
+    std::vector<std::uint32_t> below;
+    for (std::uint32_t i = 0; i < c.size(); ++i)
+        if (c.position(i).z() + 0.3f * c.position(i).x() < 1.f) below.push_back(i);
+    const NeighborTable want = subsetNeighbors(index, all, below, 12);
+    const NeighborTable got = subsetNeighbors(index, bare, below, 12);
+    EXPECT_TRUE(std::equal(got.index.begin(), got.index.end(), want.index.begin(), want.index.end()));
+    EXPECT_TRUE(std::equal(got.squaredDistance.begin(), got.squaredDistance.end(), want.squaredDistance.begin(),
+                           want.squaredDistance.end()));
+    NeighborTable torn = all;
+    torn.squaredDistance.resize(7);
+    EXPECT_THROW(subsetNeighbors(index, torn, below, 12), InvalidArgument);
+}
+
 TEST(KnnIndex, IndexWithNeighboursIsTheIndexAndItsTable) {
     const PointCloud c = randomCloud(3000, 8);
     std::vector<Eigen::Vector3f> pts;
