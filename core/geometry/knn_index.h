@@ -14,32 +14,10 @@
 #include <Eigen/Core>
 
 #include "base/progress.h"
+#include "base/uninitialized_allocator.h"
 #include "geometry/point_cloud.h"
 
 namespace lithoscan {
-
-// An allocator whose new elements are left uninitialised. A neighbour table is written in
-// parallel right after it is sized: its fresh pages, which the kernel has to clear when they are
-// first touched (slow on virtual machines), are then touched by all threads at once instead of
-// by one thread's zero-fill that the search would overwrite anyway.
-template <class T>
-struct UninitializedAllocator : std::allocator<T> {
-    template <class U>
-    struct rebind {
-        using other = UninitializedAllocator<U>;
-    };
-    UninitializedAllocator() noexcept = default;
-    template <class U>
-    UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
-    template <class U>
-    void construct(U* p) noexcept {
-        ::new (static_cast<void*>(p)) U;
-    }
-    template <class U, class... Args>
-    void construct(U* p, Args&&... args) {
-        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-    }
-};
 
 // k neighbours of every point of a cloud, flattened: neighbours of point i are
 // index[i*k .. i*k+k), nearest first; squaredDistance likewise.

@@ -1,5 +1,7 @@
 #include "geometry/spatial_order.h"
 
+#include "base/uninitialized_allocator.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -19,7 +21,14 @@ std::vector<std::uint32_t> mortonOrder(const PointCloud& cloud) {
         x = (x | x << 2) & 0x1249249249249249ULL;
         return x;
     };
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n);
+    // Written in parallel below: a trivial struct (std::pair would zero itself) in storage that
+    // is not zero-filled serially first.
+    struct Key {
+        std::uint64_t code;
+        std::uint32_t index;
+        bool operator<(const Key& o) const noexcept { return code != o.code ? code < o.code : index < o.index; }
+    };
+    std::vector<Key, UninitializedAllocator<Key>> keys(n);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192), [&](const auto& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             const Eigen::Vector3f q = (cloud.position(i) - box.min).cwiseQuotient(extent) * 2097151.f;
@@ -31,7 +40,9 @@ std::vector<std::uint32_t> mortonOrder(const PointCloud& cloud) {
     });
     tbb::parallel_sort(keys.begin(), keys.end());
     std::vector<std::uint32_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = keys[i].second;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 65536), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) order[i] = keys[i].index;
+    });
     return order;
 }
 

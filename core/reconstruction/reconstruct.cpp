@@ -101,7 +101,9 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     // deliver points in no such order).
     const std::vector<std::uint32_t> order = mortonOrder(cloud);
     std::vector<Eigen::Vector3f> input(cloud.size());
-    for (std::size_t i = 0; i < cloud.size(); ++i) input[i] = cloud.position(order[i]);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cloud.size(), 65536), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) input[i] = cloud.position(order[i]);
+    });
     // Step 1 once for the whole cloud: the duplicates and the mean spacing come from it, and so
     // do the neighbours of every pass (a layer's rows are filtered from it, subsetNeighbors).
     auto built = indexWithNeighbors(input, o.k, progress.sub(0.0, 0.1));
