@@ -1,5 +1,7 @@
 #include "mesh/orientation.h"
 
+#include "mesh/vertex_parts.h"
+
 #include "base/error.h"
 
 #include <algorithm>
@@ -233,22 +235,13 @@ void orientOutward(IndexedMesh& mesh, std::span<const Eigen::Vector3f> ref) {
 void orientOutward(std::span<const Eigen::Vector3f> positions, std::vector<Triangle>& faces,
                    std::span<const Eigen::Vector3f> ref) {
     const std::size_t nv = positions.size();
-    // Parts: faces connected through shared vertices (union-find).
-    std::vector<std::uint32_t> parent(nv);
-    for (std::uint32_t v = 0; v < nv; ++v) parent[v] = v;
-    auto find = [&](std::uint32_t a) {
-        while (parent[a] != a) a = parent[a] = parent[parent[a]];
-        return a;
-    };
-    for (const Triangle& t : faces) {
-        parent[find(t[0])] = find(t[1]);
-        parent[find(t[1])] = find(t[2]);
-    }
+    // Parts: faces connected through shared vertices.
+    VertexParts vertexParts(nv, faces);
     std::vector<std::uint32_t> part(faces.size());
     std::vector<std::int64_t> partIndex(nv, -1);
     std::size_t parts = 0;
     for (std::size_t f = 0; f < faces.size(); ++f) {
-        const std::uint32_t r = find(faces[f][0]);
+        const std::uint32_t r = vertexParts.root(faces[f][0]);
         if (partIndex[r] < 0) partIndex[r] = static_cast<std::int64_t>(parts++);
         part[f] = static_cast<std::uint32_t>(partIndex[r]);
     }

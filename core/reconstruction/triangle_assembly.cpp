@@ -1,6 +1,7 @@
 #include "reconstruction/triangle_assembly.h"
 
 #include "mesh/orientation.h"
+#include "mesh/vertex_parts.h"
 
 #include <algorithm>
 #include <iterator>
@@ -310,23 +311,14 @@ std::vector<std::uint32_t> TriangleAssembly::tinyComponents(const std::vector<st
 }
 
 std::vector<std::uint32_t> TriangleAssembly::tinyComponentsByVertices(std::size_t islandFaces) const {
-    std::vector<std::uint32_t> parent(vertexFaces_.size());
-    for (std::uint32_t v = 0; v < parent.size(); ++v) parent[v] = v;
-    auto find = [&](std::uint32_t a) {
-        while (parent[a] != a) a = parent[a] = parent[parent[a]];
-        return a;
-    };
-    for (const Triangle& t : faces_) {
-        parent[find(t[0])] = find(t[1]);
-        parent[find(t[1])] = find(t[2]);
-    }
-    std::vector<std::uint32_t> size(parent.size(), 0);
-    for (const Triangle& t : faces_) ++size[find(t[0])];
+    VertexParts parts(vertexFaces_.size(), faces_);
+    std::vector<std::uint32_t> size(vertexFaces_.size(), 0);
+    for (const Triangle& t : faces_) ++size[parts.root(t[0])];
     const std::size_t largest = size.empty() ? 0 : *std::max_element(size.begin(), size.end());
     std::vector<std::uint32_t> out;
     if (largest < 100 * islandFaces) return out;
     for (std::uint32_t f = 0; f < faces_.size(); ++f)
-        if (size[find(faces_[f][0])] < islandFaces) out.push_back(f);
+        if (size[parts.root(faces_[f][0])] < islandFaces) out.push_back(f);
     return out;
 }
 

@@ -4,12 +4,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <numeric>
 
 #include <Eigen/Geometry>
 
 #include <tbb/parallel_for.h>
 
+#include "mesh/vertex_parts.h"
 #include "repair/hole_band.h"
 #include "repair/hole_detection.h"
 #include "repair/vertex_coupling.h"
@@ -62,18 +62,9 @@ std::vector<std::uint8_t> nestedLoops(const IndexedMesh& mesh, const std::vector
         }
     }
     if (candidates.empty()) return nested;  // the usual case: no pass over the whole mesh
-    std::vector<std::uint32_t> parent(mesh.vertices.size());
-    std::iota(parent.begin(), parent.end(), 0u);
-    auto find = [&](std::uint32_t x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    };
-    for (const Triangle& t : mesh.triangles) {
-        parent[find(t[0])] = find(t[1]);
-        parent[find(t[1])] = find(t[2]);
-    }
+    VertexParts parts(mesh.vertices.size(), mesh.triangles);
     for (const auto& [a, b] : candidates)
-        if (find(holes[a].loop[0]) != find(holes[b].loop[0])) nested[a] = nested[b] = 1;
+        if (parts.root(holes[a].loop[0]) != parts.root(holes[b].loop[0])) nested[a] = nested[b] = 1;
     return nested;
 }
 

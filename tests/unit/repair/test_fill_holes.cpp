@@ -8,7 +8,6 @@
 
 #include <iostream>
 #include <ostream>
-#include <numeric>
 #include <random>
 
 #include <tbb/global_control.h>
@@ -16,6 +15,7 @@
 #include "geometry/knn_index.h"
 #include "mesh/mesh_stats.h"
 #include "mesh/surface_distance.h"
+#include "mesh/vertex_parts.h"
 #include "repair/hole_detection.h"
 #include "repair/self_intersection.h"
 #include "unit/repair/hole_cases.h"
@@ -301,18 +301,9 @@ OpenMargin knifeWithAnOpenMargin(float r) {
 
 // The faces of the part (across shared vertices) that holds vertex 0.
 std::vector<std::uint8_t> partOfVertexZero(const IndexedMesh& m) {
-    std::vector<std::uint32_t> parent(m.vertices.size());
-    std::iota(parent.begin(), parent.end(), 0u);
-    auto find = [&](std::uint32_t x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    };
-    for (const Triangle& t : m.triangles) {
-        parent[find(t[0])] = find(t[1]);
-        parent[find(t[1])] = find(t[2]);
-    }
+    VertexParts parts(m.vertices.size(), m.triangles);
     std::vector<std::uint8_t> in(m.triangles.size());
-    for (std::size_t f = 0; f < m.triangles.size(); ++f) in[f] = find(m.triangles[f][0]) == find(0) ? 1 : 0;
+    for (std::size_t f = 0; f < m.triangles.size(); ++f) in[f] = parts.root(m.triangles[f][0]) == parts.root(0) ? 1 : 0;
     return in;
 }
 
