@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include <Eigen/Geometry>
+#include <tbb/concurrent_vector.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -466,7 +467,7 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
         removeFaces(blockers_);
         oriented.borderHalfEdges = borderHalfEdgesAround(around);
     }
-    if (guardTurnedOver_) counts_.facesTurned = turnOverUpsideDownFaces();
+    if (guardTurnedOver_) counts_.facesTurned = turnOverUpsideDownFaces(seam);
     return closed;
 }
 
@@ -508,15 +509,35 @@ bool TriangleAssembly::upsideDown(const Triangle& t, std::uint32_t self) const {
     return true;
 }
 
-std::size_t TriangleAssembly::turnOverUpsideDownFaces() {
+std::size_t TriangleAssembly::turnOverUpsideDownFaces(std::span<const std::uint8_t> seam) {
     // A patch face that points away from the surface at all three corners (a gap whose sides
     // overlapped so that no patch fitted the right way up) is turned over by flipping one of
     // its edges: the quad it forms with the face across that edge is split along the other
     // diagonal, when that diagonal is no edge yet and neither new face is upside down. The
-    // faces stay consistently oriented and manifold.
+    // faces stay consistently oriented and manifold. Where no flip fits, a corner is dropped
+    // (dropCornerOf).
+    // Besides patch faces, faces on the seam: where the two layers overlap, a few faces of one
+    // layer can lie on the other's the wrong way round, oriented by their neighbours but
+    // facing into the tool. Found in parallel, then mended one by one in order.
+    const auto patchOrSeam = [&](std::uint32_t f) {
+        if (facePass_[f] == pass_) return true;
+        for (std::uint32_t v : faces_[f])
+            if (seam[v] != 0) return true;
+        return false;
+    };
+    tbb::concurrent_vector<std::uint32_t> found;
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(faces_.size()), 8192),
+                      [&](const auto& r) {
+                          for (std::uint32_t f = r.begin(); f != r.end(); ++f)
+                              if (patchOrSeam(f) && upsideDown(faces_[f], f)) found.push_back(f);
+                      });
+    std::vector<std::uint32_t> candidates(found.begin(), found.end());
+    std::sort(candidates.begin(), candidates.end());
     std::size_t turned = 0;
-    for (std::uint32_t f = 0; f < faces_.size(); ++f) {
-        if (facePass_[f] != pass_ || !upsideDown(faces_[f], f)) continue;
+    std::vector<std::uint32_t> dead;  // faces of dropped corners, out of every fan already
+    for (std::size_t next = 0; next < candidates.size(); ++next) {
+        const std::uint32_t f = candidates[next];
+        if (std::find(dead.begin(), dead.end(), f) != dead.end() || !upsideDown(faces_[f], f)) continue;
         for (int e = 0; e < 3; ++e) {
             const Triangle t = faces_[f];
             const std::uint32_t a = t[e], b = t[(e + 1) % 3], c = t[(e + 2) % 3];
@@ -551,8 +572,72 @@ std::size_t TriangleAssembly::turnOverUpsideDownFaces() {
             ++turned;
             break;
         }
+        if (upsideDown(faces_[f], f) && dropCornerOf(f, dead)) ++counts_.cornersDropped;
+    }
+    if (!dead.empty()) {
+        std::sort(dead.begin(), dead.end());
+        removeFaces(dead);
     }
     return turned;
+}
+
+bool TriangleAssembly::dropCornerOf(std::uint32_t f, std::vector<std::uint32_t>& dead) {
+    // No flip turns the face: one of its corners stands where the two layers' borders cross,
+    // so that every face through it is folded one way or the other. Such a corner whose faces
+    // form a closed disc (at most 16) is taken out of the surface (its point is left out of the mesh,
+    // like a duplicate) and the polygon its faces leave is triangulated again by closeLoop,
+    // kept only if no new face is turned over. The surface stays closed, manifold and
+    // consistent, and keeps every other point.
+    constexpr std::size_t kLargestFan = 16;
+    Triangle corners = faces_[f];
+    std::sort(corners.begin(), corners.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return std::pair(vertexFaces_[a].size(), a) < std::pair(vertexFaces_[b].size(), b);
+    });
+    std::vector<std::uint32_t> fan, loop;
+    for (std::uint32_t v : corners) {
+        fan.assign(vertexFaces_[v].begin(), vertexFaces_[v].end());
+        if (fan.size() < 3 || fan.size() > kLargestFan) continue;
+        // The link of v: each face [v, x, y] leaves the half-edge x -> y to the patch.
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> link;
+        for (std::uint32_t g : fan) {
+            const Triangle& t = faces_[g];
+            int k = 0;
+            while (t[k] != v) ++k;
+            link.emplace_back(t[(k + 1) % 3], t[(k + 2) % 3]);
+        }
+        std::sort(link.begin(), link.end());
+        bool disc = std::adjacent_find(link.begin(), link.end(), [](const auto& a, const auto& b) {
+                        return a.first == b.first;
+                    }) == link.end();
+        loop.clear();
+        for (std::uint32_t x = link.front().first; disc && loop.size() <= link.size();) {
+            loop.push_back(x);
+            const auto it = std::lower_bound(link.begin(), link.end(), std::pair(x, std::uint32_t{0}));
+            if (it == link.end() || it->first != x) disc = false;
+            else x = it->second;
+            if (x == loop.front()) break;
+        }
+        if (!disc || loop.size() != link.size()) continue;  // v is on a border, or its fan is pinched
+        for (std::uint32_t g : fan)
+            for (std::uint32_t w : faces_[g]) vertexFaces_.erase(w, g);
+        const std::size_t before = faces_.size();
+        bool ok = closeLoop(loop);
+        for (std::size_t g = before; ok && g < faces_.size(); ++g)
+            ok = !upsideDown(faces_[g], static_cast<std::uint32_t>(g));
+        if (ok) {
+            dead.insert(dead.end(), fan.begin(), fan.end());
+            return true;
+        }
+        while (faces_.size() > before) {
+            for (std::uint32_t w : faces_.back()) vertexFaces_.pop(w);
+            faces_.pop_back();
+            facePass_.pop_back();
+        }
+        blockers_.clear();
+        for (std::uint32_t g : fan)
+            for (std::uint32_t w : faces_[g]) vertexFaces_.push(w, g);
+    }
+    return false;
 }
 
 std::size_t TriangleAssembly::closeGaps(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& gapEdges,

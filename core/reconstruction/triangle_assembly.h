@@ -69,6 +69,7 @@ public:
         std::size_t foldedFacesRemoved = 0;
         std::size_t loopsClosed = 0, loopsTooLong = 0, loopsNotSimple = 0, loopsNotFitting = 0;
         std::size_t facesTurned = 0;  // patch faces turned the right way up by an edge flip
+        std::size_t cornersDropped = 0;  // corners taken out where no flip turned a patch face
     };
     const Counts& counts() const noexcept { return counts_; }
 
@@ -90,8 +91,9 @@ private:
     bool closeLoop(const std::vector<std::uint32_t>& loop);
     Eigen::Vector3f faceNormal(const Triangle& t) const;  // area-weighted
     Eigen::Vector3f cornerNormal(std::uint32_t v, std::uint32_t except) const;  // of v's faces but one
-    bool upsideDown(const Triangle& t, std::uint32_t self) const;
-    std::size_t turnOverUpsideDownFaces();
+    bool upsideDown(const Triangle& t, std::uint32_t self) const;  // t points away from all three corners
+    std::size_t turnOverUpsideDownFaces(std::span<const std::uint8_t> seam);
+    bool dropCornerOf(std::uint32_t face, std::vector<std::uint32_t>& dead);
     void keepEveryVertexInTheSurface(std::vector<std::uint32_t>& faces) const;
     static void splitAtRepeats(const std::vector<std::uint32_t>& walk, std::vector<std::vector<std::uint32_t>>& pieces);
     std::int64_t faceWith(std::uint32_t a, std::uint32_t b) const;  // the face that runs a -> b, or -1

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 
 using namespace lithoscan;
 
@@ -87,4 +88,56 @@ TEST(TriangleAssembly, SmallGapsStrungTogetherAtVerticesAreEachClosed) {
     a.addFixedFaces(s.faces);
     EXPECT_EQ(a.closeSmallLoops(10), 6u);
     EXPECT_EQ(a.takeTriangles().size(), 2u * n * n);
+}
+
+namespace {
+
+// Faces whose normal points down (-z) in a flat grid oriented up: faces turned over.
+std::size_t facesPointingDown(const std::vector<Eigen::Vector3f>& p, const std::vector<Triangle>& faces) {
+    std::size_t up = 0, down = 0;
+    for (const Triangle& t : faces) ((p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]).z() > 0.f ? up : down) += 1;
+    return std::min(up, down);
+}
+
+// A 10 x 10 grid whose vertex (5, 5) is pushed past its neighbours' edge by `shift`, so that
+// faces of its fan lie the wrong way round, though oriented consistently with the rest; the
+// vertices around it are on the seam of two layers. Returns the faces after the gap pass.
+std::vector<Triangle> seamWithFacesTurnedOver(Eigen::Vector3f shift, TriangleAssembly::Counts* counts,
+                                              std::size_t* downBefore) {
+    Scene s;
+    s.grid(10, 10, {0, 0, 0});
+    const std::uint32_t moved = 5 * 11 + 5;
+    s.points[moved] += shift;
+    *downBefore = facesPointingDown(s.points, s.faces);
+    std::vector<std::uint8_t> seam(s.points.size(), 0);
+    for (int j = 3; j <= 7; ++j)
+        for (int i = 3; i <= 7; ++i) seam[static_cast<std::size_t>(j * 11 + i)] = 1;
+    TriangleAssembly a(s.points, std::vector<Eigen::Vector3f>(s.points.size(), Eigen::Vector3f::UnitZ()));
+    a.addFixedFaces(s.faces);
+    a.closeSmallLoops(10, 120, seam);
+    *counts = a.counts();
+    return a.takeTriangles();
+}
+
+}  // namespace
+
+TEST(TriangleAssembly, FacesTurnedOverOnTheSeamAreMended) {
+    // Pushed across one edge of its fan: the face on that edge turns over, and either an
+    // edge flip or taking the vertex out mends it. The surface stays one closed-off disc:
+    // the same border, manifold, no face pointing down.
+    for (const Eigen::Vector3f shift : {Eigen::Vector3f(0.f, -1.3f, 0.f), Eigen::Vector3f(1.4f, 0.3f, 0.f),
+                                        Eigen::Vector3f(-1.2f, -1.25f, 0.f)}) {
+        TriangleAssembly::Counts counts;
+        std::size_t downBefore = 0;
+        const std::vector<Triangle> faces = seamWithFacesTurnedOver(shift, &counts, &downBefore);
+        Scene reference;
+        reference.grid(10, 10, {0, 0, 0});
+        reference.points[5 * 11 + 5] += shift;
+        EXPECT_GT(downBefore, 0u) << shift.transpose();
+        EXPECT_EQ(facesPointingDown(reference.points, faces), 0u) << shift.transpose();
+        EXPECT_GE(faces.size(), 198u - 2u) << shift.transpose();  // at most one vertex taken out
+        EXPECT_EQ(counts.facesTurned + counts.cornersDropped > 0, true) << shift.transpose();
+        std::printf("shift (%.2f %.2f): %zu down before, %zu turned, %zu corners dropped\n", shift.x(), shift.y(),
+                    downBefore, counts.facesTurned, counts.cornersDropped);
+    }
 }
