@@ -5,6 +5,7 @@
 #include "base/error.h"
 
 #include <algorithm>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -93,6 +94,85 @@ Conflicts inOrderedBlocks(std::size_t count, Check check) {
     return all;
 }
 
+// Twists: from faces on edges that disagree (given as pairs of faces), a breadth-first search over (face, parity)
+// pairs, parity counting the disagreeing edges crossed, for a short cycle of faces back to the
+// face with odd parity, along which the orientation turns over. On it, the edge where the
+// surface folds most (the two faces, made to agree, facing most apart) is the twist: both
+// faces there are cut out. Searches are bounded (a face on a line of disagreement far from
+// any twist finds none) and do not cross faces already cut. Returns the faces cut.
+template <class ForNeighbours, class Agrees>
+std::size_t cutTwists(const std::vector<std::uint32_t>& conflicting, const std::vector<Triangle>& faces,
+                      std::span<const Eigen::Vector3f> p, ForNeighbours forNeighbours, Agrees agrees,
+                      std::vector<std::uint8_t>& twisted) {
+    constexpr std::size_t kLargestSearch = 4096;  // (face, parity) pairs: a disc of ~25 faces' radius
+    auto normal = [&](std::uint32_t f) -> Eigen::Vector3f {
+        const Triangle& t = faces[f];
+        return (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]).normalized();
+    };
+    // The edges that disagree form lines on the surface, and a line ends only at a twist (a
+    // line across orientable surface can be moved but not ended): the searches start from the
+    // faces at the vertices where an odd number of those edges meet.
+    std::unordered_map<std::uint32_t, std::uint32_t> ends;  // vertex -> disagreeing edges at it
+    auto sharedCorners = [&](std::uint32_t a, std::uint32_t b, auto&& visit) {
+        for (std::uint32_t v : faces[a])
+            if (std::find(faces[b].begin(), faces[b].end(), v) != faces[b].end()) visit(v);
+    };
+    for (std::size_t i = 0; i + 1 < conflicting.size(); i += 2)
+        sharedCorners(conflicting[i], conflicting[i + 1], [&](std::uint32_t v) { ++ends[v]; });
+    std::vector<std::uint32_t> sorted;
+    for (std::size_t i = 0; i + 1 < conflicting.size(); i += 2)
+        sharedCorners(conflicting[i], conflicting[i + 1], [&](std::uint32_t v) {
+            if (ends[v] % 2 == 1) {
+                sorted.push_back(conflicting[i]);
+                sorted.push_back(conflicting[i + 1]);
+            }
+        });
+    std::sort(sorted.begin(), sorted.end());
+    sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+    std::unordered_map<std::uint64_t, std::uint64_t> from;  // node -> the node it was reached from
+    std::vector<std::uint64_t> queue;
+    std::size_t cut = 0;
+    for (std::uint32_t start : sorted) {
+        if (twisted[start]) continue;
+        from.clear();
+        queue.assign({2ull * start});
+        from.emplace(2ull * start, 2ull * start);
+        const std::uint64_t goal = 2ull * start + 1;
+        bool found = false;
+        for (std::size_t head = 0; head < queue.size() && !found && queue.size() < kLargestSearch; ++head) {
+            const std::uint64_t node = queue[head];
+            const auto f = static_cast<std::uint32_t>(node / 2);
+            const std::uint64_t parity = node % 2;
+            forNeighbours(f, [&](std::uint32_t g, int slot) {
+                if (found || twisted[g]) return;
+                const std::uint64_t next = 2ull * g + (parity ^ (agrees(f, g, slot) ? 0u : 1u));
+                if (!from.emplace(next, node).second) return;
+                if (next == goal) found = true;
+                else queue.push_back(next);
+            });
+        }
+        if (!found) continue;
+        // Walk the cycle back and pick its most folded edge.
+        float worst = 2.f;
+        std::uint32_t a = start, b = start;
+        for (std::uint64_t node = goal; node != 2ull * start;) {
+            const std::uint64_t prev = from[node];
+            const auto g = static_cast<std::uint32_t>(node / 2), f = static_cast<std::uint32_t>(prev / 2);
+            const float sign = (node % 2) == (prev % 2) ? 1.f : -1.f;  // -1: they disagree as they stand
+            const float facing = sign * normal(f).dot(normal(g));
+            if (facing < worst) {
+                worst = facing;
+                a = f;
+                b = g;
+            }
+            node = prev;
+        }
+        twisted[a] = twisted[b] = 1;
+        cut += a == b ? 1 : 2;
+    }
+    return cut;
+}
+
 // Breadth-first over each part, flipping faces to agree with the one they were reached from;
 // then the edges whose faces still disagree, and the borders as directed half-edges.
 // `forNeighbours(f, visit)` calls visit(g, slot) for each face g across an edge of f, where
@@ -102,7 +182,8 @@ Conflicts inOrderedBlocks(std::size_t count, Check check) {
 template <class ForNeighbours, class ForPairs>
 OrientationReport orientByFlooding(std::vector<Triangle>& faces, ForNeighbours forNeighbours, ForPairs forPairs,
                                    const std::vector<FaceAdjacency::Single>& single,
-                                   std::vector<std::uint32_t>* component) {
+                                   std::vector<std::uint32_t>* component,
+                                   std::span<const Eigen::Vector3f> positions = {}) {
     OrientationReport report;
     const std::size_t nf = faces.size();
     // 0 unseen, 1 seen as it came, 2 seen and flipped (corners 1 and 2 swapped).
@@ -144,13 +225,61 @@ OrientationReport orientByFlooding(std::vector<Triangle>& faces, ForNeighbours f
         }
     }
     // The check reads faces only: blocks in parallel, joined in order.
-    Conflicts all = forPairs([&](std::uint32_t a, std::uint32_t b, int slot, Conflicts& out) {
-        if (!agrees(a, b, slot)) {
-            ++out.edges;
-            out.faces.push_back(a);
-            out.faces.push_back(b);
+    std::vector<std::uint8_t> twisted;  // faces cut out at twists (see below); empty: none
+    auto check = [&] {
+        return forPairs([&](std::uint32_t a, std::uint32_t b, int slot, Conflicts& out) {
+            if (!twisted.empty() && (twisted[a] || twisted[b])) return;
+            if (!agrees(a, b, slot)) {
+                ++out.edges;
+                out.faces.push_back(a);
+                out.faces.push_back(b);
+            }
+        });
+    };
+    Conflicts all = check();
+    // A surface twisted somewhere (a few faces where two layers of a reconstruction meet, say)
+    // cannot be oriented: the flood's fronts meet where they happen to, and the faces that
+    // disagree there run in a line from the twist across smooth surface, every one of them
+    // lost to the caller. With the positions, the twist itself is found and cut out instead,
+    // and the rest flooded again.
+    if (all.edges > 0 && !positions.empty()) {
+        twisted.assign(nf, 0);
+        constexpr int kRounds = 8;
+        for (int round = 0; round < kRounds && all.edges > 0; ++round) {
+            if (cutTwists(all.faces, faces, positions, forNeighbours, agrees, twisted) == 0) break;
+            // Flood again around the cut faces; state keeps telling how each face came.
+            std::vector<std::uint8_t> seen(nf, 0);
+            report.components = 0;
+            for (std::uint32_t seed = 0; seed < nf; ++seed) {
+                if (seen[seed] || twisted[seed]) continue;
+                const auto part = static_cast<std::uint32_t>(report.components++);
+                seen[seed] = 1;
+                queue.assign({seed});
+                for (std::size_t head = 0; head < queue.size(); ++head) {
+                    const std::uint32_t f = queue[head];
+                    if (component) (*component)[f] = part;
+                    forNeighbours(f, [&](std::uint32_t g, int slot) {
+                        if (seen[g] || twisted[g]) return;
+                        seen[g] = 1;
+                        if (!agrees(f, g, slot)) {
+                            std::swap(faces[g][1], faces[g][2]);
+                            state[g] = state[g] == 2 ? 1 : 2;
+                            ++report.flippedFaces;
+                        }
+                        queue.push_back(g);
+                    });
+                }
+            }
+            for (std::uint32_t f = 0; f < nf; ++f)
+                if (twisted[f] && component) (*component)[f] = static_cast<std::uint32_t>(report.components++);
+            all = check();
         }
-    });
+        for (std::uint32_t f = 0; f < nf; ++f)
+            if (twisted[f]) {
+                all.faces.push_back(f);
+                ++report.twistedFaces;
+            }
+    }
     report.conflictingEdges = all.edges;
     report.conflictingFaces = std::move(all.faces);
     std::sort(report.conflictingFaces.begin(), report.conflictingFaces.end());
@@ -192,7 +321,8 @@ OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, const 
 }
 
 OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, std::span<const std::uint32_t> across,
-                                            std::vector<std::uint32_t>* component) {
+                                            std::vector<std::uint32_t>* component,
+                                            std::span<const Eigen::Vector3f> positions) {
     if (across.size() != 3 * faces.size())
         throw InvalidArgument("makeOrientationConsistent: 3 neighbours per face expected");
     std::vector<FaceAdjacency::Single> single;  // the borders, from the faces as they come
@@ -217,7 +347,7 @@ OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, std::s
                 }
             });
         },
-        single, component);
+        single, component, positions);
 }
 
 namespace {

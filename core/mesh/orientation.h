@@ -19,7 +19,8 @@ struct OrientationReport {
     std::size_t components = 0;
     std::size_t flippedFaces = 0;
     std::size_t conflictingEdges = 0;  // edges whose two faces could not be made to agree
-    std::vector<std::uint32_t> conflictingFaces;  // the faces on those edges, ascending
+    std::vector<std::uint32_t> conflictingFaces;  // the faces on those edges, ascending (and those cut at twists)
+    std::size_t twistedFaces = 0;  // faces cut out where the surface is twisted (with positions)
     // Directed half-edges that no face runs while one face runs their reverse: the borders of
     // the surface's gaps, each running the way a face filling the gap would (sorted).
     std::vector<std::pair<std::uint32_t, std::uint32_t>> borderHalfEdges;
@@ -52,8 +53,14 @@ constexpr std::uint32_t kNoFace = UINT32_MAX;
 constexpr std::uint32_t kManyFaces = UINT32_MAX - 1;
 // `component`, when given, gets each face's part (0 .. components - 1, in the order of each
 // part's lowest face): parts connected through edges of exactly two faces.
+// With `positions`, where the flood leaves faces that disagree because the surface is twisted
+// somewhere, the faces at each twist are found (a short cycle of faces along which the
+// orientation turns over, cut at its most folded edge), reported with the conflicting faces
+// and left out of a second flood, so that the faces reported are those at the twists rather
+// than a line across the surface wherever the flood's fronts met.
 OrientationReport makeOrientationConsistent(std::vector<Triangle>& faces, std::span<const std::uint32_t> across,
-                                            std::vector<std::uint32_t>* component = nullptr);
+                                            std::vector<std::uint32_t>* component = nullptr,
+                                            std::span<const Eigen::Vector3f> positions = {});
 
 // Turns each connected part of an already consistent mesh outward (see orientFaces).
 void orientOutward(IndexedMesh& mesh, std::span<const Eigen::Vector3f> referenceNormals = {});

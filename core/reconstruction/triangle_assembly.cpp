@@ -434,7 +434,7 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
     // cannot both be right (the surface folds there): both go, and the gap they leave is
     // closed like any other.
     std::vector<std::uint32_t> part;
-    OrientationReport oriented = makeOrientationConsistent(faces_, acrossEdges(), &part);
+    OrientationReport oriented = makeOrientationConsistent(faces_, acrossEdges(), &part, points_);
     std::vector<std::uint32_t> drop = oriented.conflictingFaces;
     const std::vector<std::uint32_t> islands = tinyComponents(part, oriented.components);
     std::vector<std::uint32_t>().swap(part);

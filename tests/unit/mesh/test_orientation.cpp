@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <map>
 #include <random>
 
@@ -127,4 +129,63 @@ TEST(Orientation, EachFaceGetsItsPart) {
         EXPECT_EQ(part[f], expected) << "face " << f;
     }
     EXPECT_EQ(disagreeingEdges(faces), 0u);
+}
+
+namespace {
+
+// A 30 x 30 grid in the plane whose 2 x 2 squares at (14, 14) are cut out and the hole's
+// border glued to itself across the middle (each border vertex to the one opposite): a
+// cross-cap, a twist at one spot of an otherwise flat surface.
+struct CrossCap {
+    std::vector<Eigen::Vector3f> points;
+    std::vector<Triangle> faces;
+    CrossCap() {
+        const int n = 30;
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i) points.emplace_back(float(i), float(j), 0.f);
+        auto id = [&](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
+        for (Triangle t : grid(n, n)) {
+            const Eigen::Vector3f c = (points[t[0]] + points[t[1]] + points[t[2]]) / 3.f;
+            if (c.x() > 14.f && c.x() < 16.f && c.y() > 14.f && c.y() < 16.f) continue;
+            faces.push_back(t);
+        }
+        // The hole's border, counter-clockwise from (14, 14): 8 vertices; v[i + 4] becomes v[i].
+        const std::uint32_t v[8] = {id(14, 14), id(15, 14), id(16, 14), id(16, 15),
+                                    id(16, 16), id(15, 16), id(14, 16), id(14, 15)};
+        for (Triangle& t : faces)
+            for (std::uint32_t& c : t)
+                for (int i = 0; i < 4; ++i)
+                    if (c == v[i + 4]) c = v[i];
+    }
+};
+
+std::vector<Triangle> without(const std::vector<Triangle>& faces, const std::vector<std::uint32_t>& ascending) {
+    std::vector<Triangle> rest;
+    for (std::uint32_t f = 0; f < faces.size(); ++f)
+        if (!std::binary_search(ascending.begin(), ascending.end(), f)) rest.push_back(faces[f]);
+    return rest;
+}
+
+}  // namespace
+
+TEST(Orientation, ATwistIsCutWhereItIsNotWhereTheFloodMeetsItself) {
+    // Without positions the faces that disagree lie wherever the flood's fronts meet, a line
+    // from the twist across the flat grid; with them, the few faces at the twist are cut, and
+    // everything else orients.
+    const CrossCap cap;
+    std::vector<Triangle> plain = cap.faces, located = cap.faces;
+    const OrientationReport rp = makeOrientationConsistent(plain, acrossOf(plain));
+    const OrientationReport rl = makeOrientationConsistent(located, acrossOf(located), nullptr, cap.points);
+    EXPECT_GT(rp.conflictingEdges, 0u);
+    EXPECT_GT(rl.twistedFaces, 0u);
+    EXPECT_LE(rl.conflictingFaces.size(), 12u);
+    EXPECT_LT(rl.conflictingFaces.size(), rp.conflictingFaces.size());
+    for (std::uint32_t f : rl.conflictingFaces) {  // all at the cross-cap, in the middle
+        const Eigen::Vector3f c = (cap.points[located[f][0]] + cap.points[located[f][1]] + cap.points[located[f][2]]) / 3.f;
+        EXPECT_LT((c - Eigen::Vector3f(15.f, 15.f, 0.f)).norm(), 3.f) << "face " << f;
+    }
+    std::vector<Triangle> rest = without(located, rl.conflictingFaces);
+    EXPECT_EQ(disagreeingEdges(rest), 0u);
+    std::printf("plain flood: %zu faces disagree; with positions: %zu cut (%zu at twists)\n", rp.conflictingFaces.size(),
+                rl.conflictingFaces.size(), rl.twistedFaces);
 }
