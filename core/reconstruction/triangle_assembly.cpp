@@ -584,59 +584,77 @@ std::size_t TriangleAssembly::turnOverUpsideDownFaces(std::span<const std::uint8
 bool TriangleAssembly::dropCornerOf(std::uint32_t f, std::vector<std::uint32_t>& dead) {
     // No flip turns the face: one of its corners stands where the two layers' borders cross,
     // so that every face through it is folded one way or the other. Such a corner whose faces
-    // form a closed disc (at most 16) is taken out of the surface (its point is left out of the mesh,
-    // like a duplicate) and the polygon its faces leave is triangulated again by closeLoop,
-    // kept only if no new face is turned over. The surface stays closed, manifold and
-    // consistent, and keeps every other point.
+    // form a closed disc (at most 16) is taken out of the surface (its point is left out of
+    // the mesh, like a duplicate) and the polygon its faces leave is triangulated again. Where
+    // no single corner will do (neighbours turned over as well), all three corners go.
     constexpr std::size_t kLargestFan = 16;
     Triangle corners = faces_[f];
     std::sort(corners.begin(), corners.end(), [&](std::uint32_t a, std::uint32_t b) {
         return std::pair(vertexFaces_[a].size(), a) < std::pair(vertexFaces_[b].size(), b);
     });
-    std::vector<std::uint32_t> fan, loop;
+    std::vector<std::uint32_t> region;
     for (std::uint32_t v : corners) {
-        fan.assign(vertexFaces_[v].begin(), vertexFaces_[v].end());
-        if (fan.size() < 3 || fan.size() > kLargestFan) continue;
-        // The link of v: each face [v, x, y] leaves the half-edge x -> y to the patch.
-        std::vector<std::pair<std::uint32_t, std::uint32_t>> link;
-        for (std::uint32_t g : fan) {
-            const Triangle& t = faces_[g];
-            int k = 0;
-            while (t[k] != v) ++k;
-            link.emplace_back(t[(k + 1) % 3], t[(k + 2) % 3]);
-        }
-        std::sort(link.begin(), link.end());
-        bool disc = std::adjacent_find(link.begin(), link.end(), [](const auto& a, const auto& b) {
-                        return a.first == b.first;
-                    }) == link.end();
-        loop.clear();
-        for (std::uint32_t x = link.front().first; disc && loop.size() <= link.size();) {
-            loop.push_back(x);
-            const auto it = std::lower_bound(link.begin(), link.end(), std::pair(x, std::uint32_t{0}));
-            if (it == link.end() || it->first != x) disc = false;
-            else x = it->second;
-            if (x == loop.front()) break;
-        }
-        if (!disc || loop.size() != link.size()) continue;  // v is on a border, or its fan is pinched
-        for (std::uint32_t g : fan)
-            for (std::uint32_t w : faces_[g]) vertexFaces_.erase(w, g);
-        const std::size_t before = faces_.size();
-        bool ok = closeLoop(loop);
-        for (std::size_t g = before; ok && g < faces_.size(); ++g)
-            ok = !upsideDown(faces_[g], static_cast<std::uint32_t>(g));
-        if (ok) {
-            dead.insert(dead.end(), fan.begin(), fan.end());
-            return true;
-        }
-        while (faces_.size() > before) {
-            for (std::uint32_t w : faces_.back()) vertexFaces_.pop(w);
-            faces_.pop_back();
-            facePass_.pop_back();
-        }
-        blockers_.clear();
-        for (std::uint32_t g : fan)
-            for (std::uint32_t w : faces_[g]) vertexFaces_.push(w, g);
+        region.assign(vertexFaces_[v].begin(), vertexFaces_[v].end());
+        if (region.size() <= kLargestFan && replaceRegion(region, dead)) return true;
     }
+    region.clear();
+    for (std::uint32_t v : corners) region.insert(region.end(), vertexFaces_[v].begin(), vertexFaces_[v].end());
+    std::sort(region.begin(), region.end());
+    region.erase(std::unique(region.begin(), region.end()), region.end());
+    return region.size() <= 3 * kLargestFan && replaceRegion(region, dead);
+}
+
+bool TriangleAssembly::replaceRegion(const std::vector<std::uint32_t>& region, std::vector<std::uint32_t>& dead) {
+    // The region's border: the half-edges of its faces that no other face of it runs back,
+    // each with a face outside running it back, in one simple loop (the region a closed disc).
+    // The patch runs them as the region's faces did. The region is triangulated again by
+    // closeLoop and kept only if no new face is turned over; its inner vertices leave the
+    // mesh. The surface stays closed, manifold and consistent.
+    if (region.size() < 3) return false;
+    auto inRegion = [&](std::int64_t g) {
+        return g >= 0 && std::find(region.begin(), region.end(), static_cast<std::uint32_t>(g)) != region.end();
+    };
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> border;
+    for (std::uint32_t g : region)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = faces_[g][k], b = faces_[g][(k + 1) % 3];
+            const std::int64_t back = faceWith(b, a);
+            if (inRegion(back)) continue;
+            if (back < 0) return false;  // the region reaches the surface's own border
+            border.emplace_back(a, b);
+        }
+    std::sort(border.begin(), border.end());
+    if (border.size() < 3 || std::adjacent_find(border.begin(), border.end(), [](const auto& x, const auto& y) {
+                                 return x.first == y.first;
+                             }) != border.end())
+        return false;  // pinched: a vertex twice on the border
+    std::vector<std::uint32_t> loop;
+    for (std::uint32_t x = border.front().first; loop.size() <= border.size();) {
+        loop.push_back(x);
+        const auto it = std::lower_bound(border.begin(), border.end(), std::pair(x, std::uint32_t{0}));
+        if (it == border.end() || it->first != x) return false;
+        x = it->second;
+        if (x == loop.front()) break;
+    }
+    if (loop.size() != border.size()) return false;  // more than one loop: not a disc
+    for (std::uint32_t g : region)
+        for (std::uint32_t w : faces_[g]) vertexFaces_.erase(w, g);
+    const std::size_t before = faces_.size();
+    bool ok = closeLoop(loop);
+    for (std::size_t g = before; ok && g < faces_.size(); ++g)
+        ok = !upsideDown(faces_[g], static_cast<std::uint32_t>(g));
+    if (ok) {
+        dead.insert(dead.end(), region.begin(), region.end());
+        return true;
+    }
+    while (faces_.size() > before) {
+        for (std::uint32_t w : faces_.back()) vertexFaces_.pop(w);
+        faces_.pop_back();
+        facePass_.pop_back();
+    }
+    blockers_.clear();
+    for (std::uint32_t g : region)
+        for (std::uint32_t w : faces_[g]) vertexFaces_.push(w, g);
     return false;
 }
 

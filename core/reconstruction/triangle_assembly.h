@@ -94,6 +94,7 @@ private:
     bool upsideDown(const Triangle& t, std::uint32_t self) const;  // t points away from all three corners
     std::size_t turnOverUpsideDownFaces(std::span<const std::uint8_t> seam);
     bool dropCornerOf(std::uint32_t face, std::vector<std::uint32_t>& dead);
+    bool replaceRegion(const std::vector<std::uint32_t>& faces, std::vector<std::uint32_t>& dead);
     void keepEveryVertexInTheSurface(std::vector<std::uint32_t>& faces) const;
     static void splitAtRepeats(const std::vector<std::uint32_t>& walk, std::vector<std::vector<std::uint32_t>>& pieces);
     std::int64_t faceWith(std::uint32_t a, std::uint32_t b) const;  // the face that runs a -> b, or -1
