@@ -33,9 +33,17 @@ double cross(const Mapped& o, const Mapped& a, const Mapped& b) {
 
 // Andrew's monotone chain; returns the hull counter-clockwise, collinear points left out.
 void convexHull(std::vector<Mapped>& pts, std::vector<Mapped>& hull) {
-    std::sort(pts.begin(), pts.end(), [](const Mapped& a, const Mapped& b) {
+    // At most k + 1 points (13 by default): insertion sort, the same order as any sort by this
+    // strict order, without std::sort's set-up.
+    auto before = [](const Mapped& a, const Mapped& b) {
         return a.x != b.x ? a.x < b.x : (a.y != b.y ? a.y < b.y : a.id < b.id);
-    });
+    };
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+        const Mapped m = pts[i];
+        std::size_t j = i;
+        for (; j > 0 && before(m, pts[j - 1]); --j) pts[j] = pts[j - 1];
+        pts[j] = m;
+    }
     hull.clear();
     const std::size_t n = pts.size();
     if (n < 3) {
@@ -103,7 +111,6 @@ struct RingBuilder {
         // Hull order is counter-clockwise about the origin. A sector is open when it wraps over
         // the origin (p on the border) or is wider than the limit; the width test uses the
         // sine and cosine of the sector (cross and dot), no trigonometry.
-        const float cosLimit = std::cos(o.maxSectorDegrees * std::numbers::pi_v<float> / 180.f);
         directions.clear();
         for (const Mapped& m : hull)
             if (m.id != UINT32_MAX) directions.emplace_back(m.x, m.y);
@@ -111,13 +118,17 @@ struct RingBuilder {
             const Eigen::Vector2f& a = directions[h];
             const Eigen::Vector2f& b = directions[(h + 1) % n];
             const float cross = a.x() * b.y() - a.y() * b.x();
-            const float cosine = a.dot(b) / (a.norm() * b.norm());
-            const bool wide = cross < 0.f || cosine < cosLimit;
+            const float dot = a.dot(b);
+            // cos(angle) < cosLimit without square roots; the limit is obtuse (cosLimit < 0).
+            const bool wide = cross < 0.f ||
+                              (cosLimit < 0.f ? dot < 0.f && dot * dot > cosLimit2 * a.squaredNorm() * b.squaredNorm()
+                                              : dot < cosLimit * std::sqrt(a.squaredNorm() * b.squaredNorm()));
             const bool wrapsOverOrigin = onBorder && h == n - 1;
             open.push_back((wrapsOverOrigin || wide || n == 2) ? 1 : 0);
         }
     }
     std::vector<Eigen::Vector2f> directions;
+    float cosLimit = 0.f, cosLimit2 = 0.f;  // of the widest closed sector, and its square
 };
 
 }  // namespace
@@ -137,6 +148,8 @@ LocalRings computeLocalRings(std::span<const Eigen::Vector3f> points, std::span<
     std::vector<std::vector<std::uint8_t>> blockOpen(blocks);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
         RingBuilder b;
+        b.cosLimit = std::cos(options.maxSectorDegrees * std::numbers::pi_v<float> / 180.f);
+        b.cosLimit2 = b.cosLimit * b.cosLimit;
         for (std::size_t blk = r.begin(); blk != r.end(); ++blk) {
             if (progress.cancelled()) return;
             const std::size_t begin = blk * block, end = std::min(n, begin + block);
