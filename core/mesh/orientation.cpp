@@ -186,8 +186,8 @@ OrientationReport orientByFlooding(std::vector<Triangle>& faces, ForNeighbours f
                                    std::span<const Eigen::Vector3f> positions = {}) {
     OrientationReport report;
     const std::size_t nf = faces.size();
-    // 0 unseen, 1 seen as it came, 2 seen and flipped (corners 1 and 2 swapped).
-    std::vector<std::uint8_t> state(nf, 0);
+    // 1 as it came, 2 flipped (corners 1 and 2 swapped).
+    std::vector<std::uint8_t> state(nf, 1);
     if (component) component->assign(nf, 0);
     // Whether g agrees with f across f's edge `slot`: f runs a -> b there, g must run b -> a.
     // A slot names corners as the faces came; a flipped face (c0, c2, c1) came as (t0, t2, t1).
@@ -202,30 +202,40 @@ OrientationReport orientByFlooding(std::vector<Triangle>& faces, ForNeighbours f
         }
         return runs(faces[g], b, a);
     };
+    std::vector<std::uint8_t> twisted;  // faces cut out at twists (see below); empty: none
     std::vector<std::uint32_t> queue;
     queue.reserve(1024);
-    for (std::uint32_t seed = 0; seed < nf; ++seed) {
-        if (state[seed]) continue;
-        const auto part = static_cast<std::uint32_t>(report.components++);
-        state[seed] = 1;
-        queue.assign({seed});
-        for (std::size_t head = 0; head < queue.size(); ++head) {
-            const std::uint32_t f = queue[head];
-            if (component) (*component)[f] = part;
-            forNeighbours(f, [&](std::uint32_t g, int slot) {
-                if (state[g]) return;
-                state[g] = 1;
-                if (!agrees(f, g, slot)) {
-                    std::swap(faces[g][1], faces[g][2]);
-                    state[g] = 2;
-                    ++report.flippedFaces;
-                }
-                queue.push_back(g);
-            });
+    // Each part from its lowest face, breadth-first; faces cut at twists are left out.
+    auto flood = [&] {
+        std::vector<std::uint8_t> seen(nf, 0);
+        report.components = 0;
+        auto out = [&](std::uint32_t f) { return seen[f] || (!twisted.empty() && twisted[f]); };
+        for (std::uint32_t seed = 0; seed < nf; ++seed) {
+            if (out(seed)) continue;
+            const auto part = static_cast<std::uint32_t>(report.components++);
+            seen[seed] = 1;
+            queue.assign({seed});
+            for (std::size_t head = 0; head < queue.size(); ++head) {
+                const std::uint32_t f = queue[head];
+                if (component) (*component)[f] = part;
+                forNeighbours(f, [&](std::uint32_t g, int slot) {
+                    if (out(g)) return;
+                    seen[g] = 1;
+                    if (!agrees(f, g, slot)) {
+                        std::swap(faces[g][1], faces[g][2]);
+                        state[g] = state[g] == 2 ? 1 : 2;
+                        ++report.flippedFaces;
+                    }
+                    queue.push_back(g);
+                });
+            }
         }
-    }
+        // A face cut at a twist is a part of its own.
+        for (std::uint32_t f = 0; f < nf && !twisted.empty(); ++f)
+            if (twisted[f] && component) (*component)[f] = static_cast<std::uint32_t>(report.components++);
+    };
+    flood();
     // The check reads faces only: blocks in parallel, joined in order.
-    std::vector<std::uint8_t> twisted;  // faces cut out at twists (see below); empty: none
     auto check = [&] {
         return forPairs([&](std::uint32_t a, std::uint32_t b, int slot, Conflicts& out) {
             if (!twisted.empty() && (twisted[a] || twisted[b])) return;
@@ -247,31 +257,7 @@ OrientationReport orientByFlooding(std::vector<Triangle>& faces, ForNeighbours f
         constexpr int kRounds = 8;
         for (int round = 0; round < kRounds && all.edges > 0; ++round) {
             if (cutTwists(all.faces, faces, positions, forNeighbours, agrees, twisted) == 0) break;
-            // Flood again around the cut faces; state keeps telling how each face came.
-            std::vector<std::uint8_t> seen(nf, 0);
-            report.components = 0;
-            for (std::uint32_t seed = 0; seed < nf; ++seed) {
-                if (seen[seed] || twisted[seed]) continue;
-                const auto part = static_cast<std::uint32_t>(report.components++);
-                seen[seed] = 1;
-                queue.assign({seed});
-                for (std::size_t head = 0; head < queue.size(); ++head) {
-                    const std::uint32_t f = queue[head];
-                    if (component) (*component)[f] = part;
-                    forNeighbours(f, [&](std::uint32_t g, int slot) {
-                        if (seen[g] || twisted[g]) return;
-                        seen[g] = 1;
-                        if (!agrees(f, g, slot)) {
-                            std::swap(faces[g][1], faces[g][2]);
-                            state[g] = state[g] == 2 ? 1 : 2;
-                            ++report.flippedFaces;
-                        }
-                        queue.push_back(g);
-                    });
-                }
-            }
-            for (std::uint32_t f = 0; f < nf; ++f)
-                if (twisted[f] && component) (*component)[f] = static_cast<std::uint32_t>(report.components++);
+            flood();  // again, around the cut faces; state keeps telling how each face came
             all = check();
         }
         for (std::uint32_t f = 0; f < nf; ++f)
