@@ -254,17 +254,28 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
 }
 
 std::vector<std::uint32_t> TriangleAssembly::borderVertices() const {
-    // Each vertex looks at its own fan: in parallel blocks, joined in order.
+    // Each vertex looks at its own fan: in parallel blocks, joined in order. v is on a border
+    // when an edge v-w has one face: w stands in exactly one face of v's fan, so the fan's other
+    // corners, sorted, show a value once.
     const std::size_t nv = vertexFaces_.size(), block = 16384;
     std::vector<std::vector<std::uint32_t>> parts((nv + block - 1) / block);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts.size(), 1), [&](const auto& r) {
+        std::vector<std::uint32_t> corners;
         for (std::size_t b = r.begin(); b != r.end(); ++b)
             for (auto v = static_cast<std::uint32_t>(b * block), end = static_cast<std::uint32_t>(std::min(nv, (b + 1) * block)); v < end; ++v) {
-                bool border = false;
-                for (std::uint32_t f : vertexFaces_[v]) {
+                const auto fan = vertexFaces_[v];
+                if (fan.empty()) continue;
+                corners.clear();
+                for (std::uint32_t f : fan)
                     for (std::uint32_t w : faces_[f])
-                        if (w != v && edgeFaces(v, w) == 1) border = true;
-                    if (border) break;
+                        if (w != v) corners.push_back(w);
+                std::sort(corners.begin(), corners.end());
+                bool border = false;
+                for (std::size_t i = 0; i < corners.size() && !border;) {
+                    std::size_t j = i + 1;
+                    while (j < corners.size() && corners[j] == corners[i]) ++j;
+                    border = j - i == 1;
+                    i = j;
                 }
                 if (border) parts[b].push_back(v);
             }
