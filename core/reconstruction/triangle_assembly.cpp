@@ -588,6 +588,7 @@ std::size_t TriangleAssembly::turnOverUpsideDownFaces(std::span<const std::uint8
     if (!dead.empty()) {
         std::sort(dead.begin(), dead.end());
         removeFaces(dead);
+        counts_.foldedFacesRemoved -= dead.size();  // replaced, not folded
     }
     return turned;
 }
@@ -651,7 +652,10 @@ bool TriangleAssembly::replaceRegion(const std::vector<std::uint32_t>& region, s
     for (std::uint32_t g : region)
         for (std::uint32_t w : faces_[g]) vertexFaces_.erase(w, g);
     const std::size_t before = faces_.size();
+    const Counts counted = counts_;  // a mend is no gap: the report's gap figures stay
     bool ok = closeLoop(loop);
+    counts_.loopsClosed = counted.loopsClosed;
+    counts_.loopsNotFitting = counted.loopsNotFitting;
     for (std::size_t g = before; ok && g < faces_.size(); ++g)
         ok = !upsideDown(faces_[g], static_cast<std::uint32_t>(g));
     if (ok) {
