@@ -139,6 +139,17 @@ int main(int argc, char** argv) {
                 static_cast<double>(triangles) / std::max<std::size_t>(1, rep.artifacts.size()));
     std::printf("  stage seconds summed over artifacts: select %.1f, merge %.1f, registration %.1f, reconstruct %.1f, fill holes %.1f\n",
                 s.select, s.merge, s.registration, s.reconstruct, s.fillHoles);
+    // Holes that filling left open (too large, or given up): where a curator would see the
+    // surface open.
+    std::size_t open = 0, openArtifacts = 0;
+    std::string openGroups;
+    for (const auto& r : rep.artifacts)
+        if (r.holesFound > r.holesFilled) {
+            open += r.holesFound - r.holesFilled;
+            if (++openArtifacts <= 10) openGroups += " " + std::to_string(r.group);
+        }
+    std::printf("  holes left open after filling: %zu, in %zu of %zu artifacts%s%s\n", open, openArtifacts, rep.artifacts.size(),
+                openArtifacts ? " (groups" : "", openArtifacts ? (openGroups + (openArtifacts > 10 ? " ...)" : ")")).c_str() : "");
     std::vector<const proc::ArtifactRecord*> byTime;
     for (const auto& r : rep.artifacts) byTime.push_back(&r);
     std::sort(byTime.begin(), byTime.end(), [](auto* x, auto* y) { return x->seconds.total() > y->seconds.total(); });
