@@ -66,6 +66,25 @@ std::vector<Eigen::Vector3f> faceNormals(const Local& local) {
     return n;
 }
 
+// The normals the couple curves may follow (couple_curve.h): a vertex's area-weighted normal
+// where every face about it turns less than `maxDegrees` from it, zero elsewhere. A vertex
+// on a sharp crease (a hole reaching a thin blade's margin) has faces of both sides, and its
+// mean normal lies between them, in neither face's tangent plane: a curve leaving it along
+// that plane would bend off both faces.
+std::vector<Eigen::Vector3f> coherentNormals(const Local& local, const std::vector<Eigen::Vector3f>& normal,
+                                             float maxDegrees) {
+    const float cosMax = std::cos(maxDegrees * 3.14159265f / 180.f);
+    std::vector<Eigen::Vector3f> out = normal;
+    for (const Triangle& t : local.faces) {
+        Eigen::Vector3f a = (local.pts[t[1]] - local.pts[t[0]]).cross(local.pts[t[2]] - local.pts[t[0]]);
+        if (a.squaredNorm() == 0) continue;
+        a.normalize();
+        for (std::uint32_t v : t)
+            if (a.dot(normal[v]) < cosMax) out[v] = Eigen::Vector3f::Zero();
+    }
+    return out;
+}
+
 // The frames of a loop's vertices: the mean of the surface's normal at the vertex and the
 // normal of the patch-to-be beside it (the plane through the border's tangent and the way
 // into the hole, towards the new points nearby). Where the border runs along a sharp crease
@@ -215,6 +234,9 @@ std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
 std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loops,
                       const HolePatchOptions& o, bool closeOnly) {
     const std::vector<Eigen::Vector3f> surfaceNormal = faceNormals(local);
+    const std::vector<Eigen::Vector3f> curveNormal =
+        closeOnly || !o.coupling.curve.follow ? std::vector<Eigen::Vector3f>{}
+                                              : coherentNormals(local, surfaceNormal, o.coupling.curve.maxFanDegrees);
     std::vector<float> maxEdge(local.pts.size(), 0.f);
     std::vector<std::uint32_t> patchPoints;
     std::vector<float> spacing;
@@ -227,7 +249,13 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
         for (std::uint32_t v : loop) pos.push_back(local.pts[v]);
         const FittedPlane plane = fitPlane(pos);
         CouplingResult c;
-        if (!closeOnly) c = couplePoints(pos, o.coupling);
+        if (!closeOnly) {
+            // The surface's normals along the loop, for the couple curves (zero: not trusted).
+            std::vector<Eigen::Vector3f> nrm;
+            if (!curveNormal.empty())
+                for (std::uint32_t v : loop) nrm.push_back(curveNormal[v]);
+            c = couplePoints(pos, o.coupling, nrm);
+        }
         else {
             double per = 0;
             for (std::size_t i = 0; i < pos.size(); ++i) per += (pos[(i + 1) % pos.size()] - pos[i]).norm();

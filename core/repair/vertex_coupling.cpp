@@ -162,7 +162,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> vertexCouples(std::size_t m
     return couples;
 }
 
-CouplingResult couplePoints(std::span<const Eigen::Vector3f> loop, const CouplingOptions& options) {
+CouplingResult couplePoints(std::span<const Eigen::Vector3f> loop, const CouplingOptions& options,
+                            std::span<const Eigen::Vector3f> normals) {
     CouplingResult r;
     const std::size_t m = loop.size();
     if (m < 3) return r;
@@ -179,13 +180,26 @@ CouplingResult couplePoints(std::span<const Eigen::Vector3f> loop, const Couplin
     const PolygonTest polygon(std::move(poly), l);
     SphereRule rule(options.sphereRadius * l, 4 * m);
     for (const auto& p : loop) rule.add(p);
+    // The loop's mean normal orients the border's normals (and gates them, couple_curve.h).
+    const bool follow = options.curve.follow && normals.size() == m;
+    std::vector<Eigen::Vector3f> smoothed;
+    Eigen::Vector3f mean = plane.normal;
+    if (follow) {
+        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+        for (const auto& n : normals) sum += n;  // the surface's orientation, not the plane's
+        mean = sum.squaredNorm() > 0 ? Eigen::Vector3f(sum.normalized()) : Eigen::Vector3f::Zero();
+        smoothed.resize(m);
+        smoothLoopNormals(normals, mean, smoothed);
+    }
+    const Eigen::Vector3f none = Eigen::Vector3f::Zero();
     const auto couples = vertexCouples(m, r.initial);
     r.couples = couples.size();
     for (const auto& [i, j] : couples) {
         const Eigen::Vector3f a = loop[i], b = loop[j];
+        const CoupleCurve curve(a, follow ? smoothed[i] : none, b, follow ? smoothed[j] : none, mean, options.curve);
         const int k = static_cast<int>(std::ceil((b - a).norm() / l));  // equation (5)
         for (int t = 1; t < k; ++t) {
-            const Eigen::Vector3f c = a + (b - a) * (static_cast<float>(t) / static_cast<float>(k));
+            const Eigen::Vector3f c = curve.at(static_cast<float>(t) / static_cast<float>(k));
             ++r.candidates;
             if (options.insideOnly && !polygon.inside(plane.project(c))) {
                 ++r.outside;

@@ -21,6 +21,8 @@
 
 #include <Eigen/Core>
 
+#include "repair/couple_curve.h"
+
 namespace lithoscan {
 
 // Least-squares plane of a point set (principal axes): n is the axis of least spread,
@@ -43,6 +45,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> vertexCouples(std::size_t l
 struct CouplingOptions {
     float sphereRadius = 0.5f;  // the sphere rule's radius in units of l (the paper: l / 2)
     bool insideOnly = true;     // drop candidates outside the projected border (non-convex holes)
+    CoupleCurveOptions curve;   // candidates on curves that follow the border's tangent planes
 };
 
 struct CouplingResult {
@@ -52,7 +55,11 @@ struct CouplingResult {
     std::vector<Eigen::Vector3f> newPoints;  // the accepted candidates, in the order found
 };
 
-// Steps (2)-(5) for one border loop (positions in order).
-CouplingResult couplePoints(std::span<const Eigen::Vector3f> loop, const CouplingOptions& options = {});
+// Steps (2)-(5) for one border loop (positions in order). With the surface's normals at the
+// loop's vertices (unit or zero), step (4)'s candidates divide the couple curves of
+// couple_curve.h instead of the straight segments (beyond the paper); without them, or with
+// options.curve.follow off, the paper's segments.
+CouplingResult couplePoints(std::span<const Eigen::Vector3f> loop, const CouplingOptions& options = {},
+                            std::span<const Eigen::Vector3f> normals = {});
 
 }  // namespace lithoscan

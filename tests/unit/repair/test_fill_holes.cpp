@@ -123,6 +123,43 @@ TEST(FillHoles, UnderTheTool) {
     }
 }
 
+TEST(FillHoles, OnTheRoundedBreakOfAPotFragment) {
+    // A hole that reaches over the rounded break of a sherd (radius 3-5 mm), where the surface
+    // turns some 60 degrees across the hole: the paper's straight couples lay a flat cap
+    // across it, up to 0.9 mm from the truth on the benchmark's pot fragment (three holes like
+    // this one). The couple curves (couple_curve.h) follow the border's tangent planes, so the
+    // patch stays within two spacings without fairing. Ground truth at 0.2 mm.
+    synth::ToolOptions to;
+    to.type = synth::ToolType::PotFragment;
+    to.length = 60;
+    to.targetEdge = 0.2;
+    to.maxFaces = 100000000;
+    const synth::StoneTool tool = synth::makeStoneTool(to);
+    const IndexedMesh& truth = tool.mesh;
+    // The face on the break whose normal is nearest to 30 degrees from the top's (+z), in the
+    // middle of the sherd's length.
+    std::size_t pick = 0;
+    float best = 1e9f;
+    for (std::size_t f = 0; f < truth.triangles.size(); ++f) {
+        const Eigen::Vector3f n = normalOf(truth, f), x = centroid(truth, f);
+        const float off = std::abs(n.z() - std::cos(30.f * 3.14159265f / 180.f)) + 0.01f * std::abs(x.x());
+        if (n.z() > 0 && off < best) best = off, pick = f;
+    }
+    const Eigen::Vector3f c = centroid(truth, pick), m = normalOf(truth, pick);
+    IndexedMesh mesh = truth.clone();
+    ASSERT_GT(cutFaces(mesh,
+                       [&](const IndexedMesh& x, std::size_t f) {
+                           return (centroid(x, f) - c).norm() < 3.f && normalOf(x, f).dot(m) > 0.3f;
+                       }),
+              500u);
+    for (bool fair : {false, true}) {
+        HoleFillingOptions o;
+        o.fair = fair;
+        const Outcome r = fillAndCheck(truth, truth, mesh.clone(), 1, o);
+        EXPECT_LE(r.patch.maxDistance, (fair ? 1 : 2) * to.targetEdge) << (fair ? "faired" : "smoothed");
+    }
+}
+
 TEST(FillHoles, InAConcavity) {
     // The deepest part of a flake scar (concave): the hole's border is not planar.
     const ScannedTool& tool = handaxe();

@@ -76,6 +76,32 @@ TEST(VertexCoupling, NewPointsFillACircleEvenly) {
     }
 }
 
+TEST(VertexCoupling, CandidatesFollowTheBordersTangentPlanes) {
+    // A hole in a sphere of radius 10: its border the circle of latitude 30 degrees from the
+    // pole, the normals radial. The paper's straight couples put the candidates in the
+    // border's plane, up to 1.3 mm inside the sphere; the couple curves keep them on it.
+    const float R = 10.f, polar = 30.f * std::numbers::pi_v<float> / 180.f;
+    std::vector<Eigen::Vector3f> loop, normals;
+    for (const Eigen::Vector3f& p : circle(64, R * std::sin(polar))) {
+        loop.push_back(p + Eigen::Vector3f(0, 0, R * std::cos(polar)));
+        normals.push_back(loop.back().normalized());
+    }
+    const CouplingResult flat = couplePoints(loop);
+    const CouplingResult curved = couplePoints(loop, {}, normals);
+    float flatWorst = 0, curvedWorst = 0;
+    for (const auto& p : flat.newPoints) flatWorst = std::max(flatWorst, std::abs(p.norm() - R));
+    for (const auto& p : curved.newPoints) curvedWorst = std::max(curvedWorst, std::abs(p.norm() - R));
+    EXPECT_GT(flatWorst, 1.f);
+    EXPECT_LT(curvedWorst, 0.1f);  // L^4 / (128 R^3) for the longest couple, L = 10
+    EXPECT_GT(curved.newPoints.size(), flat.newPoints.size() / 2);
+    // A border on a plane: the curves are the paper's segments (to rounding).
+    const auto disc = circle(64, 10.f);
+    const std::vector<Eigen::Vector3f> up(disc.size(), Eigen::Vector3f(0, 0, 1));
+    const auto onPlane = couplePoints(disc, {}, up).newPoints, paper = couplePoints(disc).newPoints;
+    ASSERT_EQ(onPlane.size(), paper.size());
+    for (std::size_t i = 0; i < paper.size(); ++i) EXPECT_LT((onPlane[i] - paper[i]).norm(), 1e-4f);
+}
+
 TEST(VertexCoupling, NoPointsOutsideANonConvexContour) {
     // A C: the outer arc, then back along the inner arc; its mouth opens towards -x.
     std::vector<Eigen::Vector3f> loop;
