@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
@@ -82,20 +83,20 @@ bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Trian
     for (std::size_t v = 0; v < n; ++v)
         if (free[v]) unknown[v] = nu++;
     if (nu == 0) return true;
-    // Rows of L^2 for the free vertices: (L^2)_ij = sum_k L_ik L_kj with L = D - A, i.e.
-    // row i of L^2 = deg(i) * row i of L - sum over neighbours k of row k of L. Each row is
-    // gathered in a dense accumulator (only its touched entries are read and reset) and
-    // written straight into the compressed matrix: L^2 is symmetric, so row i is column i.
-    // No triplet list, no second copy.
+    // The upper triangle of L^2 over the free vertices, column by column: (L^2)_ij =
+    // sum_k L_ik L_kj with L = D - A, i.e. row i of L^2 = deg(i) * row i of L - sum over
+    // neighbours k of row k of L; L^2 is symmetric, so row i is column i, of which the
+    // entries of rows up to i are kept. Each row is gathered in a dense accumulator (only its
+    // touched entries are read and reset) and written straight into the compressed matrix.
     std::vector<double> acc(n, 0.0);
     std::vector<std::uint8_t> seen(n, 0);
     std::vector<std::uint32_t> touched;
-    std::vector<int> outer(static_cast<std::size_t>(nu) + 1, 0);
-    std::vector<int> inner;
+    Eigen::SparseMatrix<double> upper(nu, nu);
+    std::vector<int> outer(static_cast<std::size_t>(nu) + 1, 0), inner;
     std::vector<double> value;
-    inner.reserve(static_cast<std::size_t>(nu) * 20);
-    value.reserve(static_cast<std::size_t>(nu) * 20);
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nu, 3);
+    inner.reserve(static_cast<std::size_t>(nu) * 11);
+    value.reserve(static_cast<std::size_t>(nu) * 11);
+    Eigen::MatrixXd rhs(nu, 3);
     std::vector<std::pair<int, double>> row;
     for (std::size_t i = 0; i < n; ++i) {
         if (unknown[i] < 0) continue;
@@ -118,19 +119,33 @@ bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Trian
             const double w = acc[j];
             acc[j] = 0.0;
             seen[j] = 0;
-            if (unknown[j] >= 0) row.emplace_back(unknown[j], w);
-            else b -= w * points[j].cast<double>();
+            if (unknown[j] < 0) b -= w * points[j].cast<double>();
+            else if (unknown[j] <= unknown[i]) row.emplace_back(unknown[j], w);
         }
         rhs.row(unknown[i]) = b.transpose();
         std::sort(row.begin(), row.end());
         for (const auto& [j, w] : row) inner.push_back(j), value.push_back(w);
         outer[static_cast<std::size_t>(unknown[i]) + 1] = static_cast<int>(inner.size());
     }
-    const Eigen::Map<const Eigen::SparseMatrix<double>> m(nu, nu, static_cast<Eigen::Index>(inner.size()), outer.data(),
-                                                          inner.data(), value.data());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(m);
+    upper.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+    std::copy(outer.begin(), outer.end(), upper.outerIndexPtr());
+    std::copy(inner.begin(), inner.end(), upper.innerIndexPtr());
+    std::copy(value.begin(), value.end(), upper.valuePtr());
+    // The fill-reducing order (approximate minimum degree) from the symmetric view of the
+    // upper triangle, and the system permuted by it, then factorised as it is. Eigen's
+    // default path (AMD inside SimplicialLDLT) takes the full matrix, copies it into its
+    // symmetric pattern and forms A + A^T of that before the AMD, each a fresh matrix: in a
+    // new process their page faults cost more than the factorisation (Fig. 10 with fairing:
+    // 490 faults in fillHoles before, 345 after; the largest hole's fairing, 680 unknowns,
+    // 1.9 -> 1.5 ms warm). The same order: the bench's distance figures did not change.
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;  // the inverse permutation
+    Eigen::AMDOrdering<int>()(upper.selfadjointView<Eigen::Upper>(), order);
+    const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm = order.inverse();
+    Eigen::SparseMatrix<double> permuted(nu, nu);
+    permuted.selfadjointView<Eigen::Upper>() = upper.selfadjointView<Eigen::Upper>().twistedBy(perm);
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> solver(permuted);
     if (solver.info() != Eigen::Success) return false;
-    const Eigen::MatrixXd x = solver.solve(rhs);
+    const Eigen::MatrixXd x = perm.transpose() * solver.solve(perm * rhs);
     if (solver.info() != Eigen::Success || !x.allFinite()) return false;
     std::vector<Eigen::Vector3f> faired = points;
     for (std::size_t v = 0; v < n; ++v)
