@@ -46,14 +46,16 @@ private:
     float lo_ = 0, h_ = 1;
 };
 
-// The growing new point set of step (5), hashed in cells of the sphere's radius: an
+// The growing new point set of step (5), hashed in cells twice the sphere's radius: an
 // open-addressing table of cells (linear probing), each the head of a list of points threaded
-// through one array. No allocation per cell.
+// through one array. No allocation per cell. A sphere of radius r about a candidate reaches
+// at most two cells along each axis, the candidate's own and the nearer neighbour, so a test
+// reads 8 cells (cells of size r would need 27).
 class SphereRule {
 public:
-    SphereRule(float radius, std::size_t expected) : r_(radius), r2_(radius * radius) {
+    SphereRule(float radius, std::size_t expected) : cell_(2 * radius), r2_(radius * radius) {
         std::size_t cap = 64;
-        while (cap < 2 * expected) cap *= 2;
+        while (cap < expected) cap *= 2;
         key_.assign(cap, kEmpty);
         head_.assign(cap, kEnd);
         pts_.reserve(expected);
@@ -61,30 +63,36 @@ public:
     }
     void add(const Eigen::Vector3f& p) {
         if (2 * (used_ + 1) > key_.size()) grow();
-        const std::size_t s = slot(key(cell(p.x()), cell(p.y()), cell(p.z())));
+        const std::uint64_t k = key(cell(p.x()), cell(p.y()), cell(p.z()));
+        const std::size_t s = slot(k);
         if (key_[s] == kEmpty) ++used_;
-        key_[s] = key(cell(p.x()), cell(p.y()), cell(p.z()));
+        key_[s] = k;
         next_.push_back(head_[s]);
         head_[s] = static_cast<std::uint32_t>(pts_.size());
         pts_.push_back(p);
     }
     bool empty(const Eigen::Vector3f& p) const {
-        const std::int64_t cx = cell(p.x()), cy = cell(p.y()), cz = cell(p.z());
-        for (std::int64_t dx = -1; dx <= 1; ++dx)
-            for (std::int64_t dy = -1; dy <= 1; ++dy)
-                for (std::int64_t dz = -1; dz <= 1; ++dz) {
-                    const std::size_t s = slot(key(cx + dx, cy + dy, cz + dz));
-                    if (key_[s] == kEmpty) continue;
-                    for (std::uint32_t i = head_[s]; i != kEnd; i = next_[i])
-                        if ((pts_[i] - p).squaredNorm() < r2_) return false;
-                }
+        // Per axis: the own cell and the neighbour on the side of the cell's nearer face.
+        std::int64_t c[3][2];
+        for (int a = 0; a < 3; ++a) {
+            const float x = p[a] / cell_;
+            const float f = std::floor(x);
+            c[a][0] = static_cast<std::int64_t>(f);
+            c[a][1] = c[a][0] + (x - f < 0.5f ? -1 : 1);
+        }
+        for (int i = 0; i < 8; ++i) {
+            const std::size_t s = slot(key(c[0][i & 1], c[1][(i >> 1) & 1], c[2][(i >> 2) & 1]));
+            if (key_[s] == kEmpty) continue;
+            for (std::uint32_t j = head_[s]; j != kEnd; j = next_[j])
+                if ((pts_[j] - p).squaredNorm() < r2_) return false;
+        }
         return true;
     }
 
 private:
     static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
     static constexpr std::uint32_t kEnd = UINT32_MAX;
-    std::int64_t cell(float x) const { return static_cast<std::int64_t>(std::floor(x / r_)); }
+    std::int64_t cell(float x) const { return static_cast<std::int64_t>(std::floor(x / cell_)); }
     static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
         return (static_cast<std::uint64_t>(x & 0x1fffff) << 42) | (static_cast<std::uint64_t>(y & 0x1fffff) << 21) |
                static_cast<std::uint64_t>(z & 0x1fffff);
@@ -108,7 +116,7 @@ private:
                 head_[s] = heads[i];
             }
     }
-    float r_, r2_;
+    float cell_, r2_;
     std::vector<std::uint64_t> key_;
     std::vector<std::uint32_t> head_, next_;
     std::vector<Eigen::Vector3f> pts_;
