@@ -4,7 +4,6 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
-#include <unordered_map>
 
 #include "base/error.h"
 #include "geometry/knn_index.h"
@@ -32,6 +31,31 @@ struct Local {
         fillable.push_back(canFill ? 1 : 0);
         return static_cast<std::uint32_t>(pts.size() - 1);
     }
+};
+
+// Mesh vertex ids to local ones: open addressing (linear probing) in a table of at least
+// twice the number of keys.
+class FlatIndex {
+public:
+    explicit FlatIndex(std::size_t keys) {
+        std::size_t cap = 16;
+        while (cap < 2 * keys) cap *= 2;
+        key_.assign(cap, kNone);
+        value_.resize(cap);
+    }
+    // The value of g, inserting `value` when g is new; and whether it was.
+    std::pair<std::uint32_t, bool> insert(std::uint32_t g, std::uint32_t value) {
+        const std::size_t mask = key_.size() - 1;
+        std::size_t s = (static_cast<std::size_t>(g) * 0x9e3779b97f4a7c15ull >> 32) & mask;
+        while (key_[s] != kNone && key_[s] != g) s = (s + 1) & mask;
+        if (key_[s] == g) return {value_[s], false};
+        key_[s] = g;
+        value_[s] = value;
+        return {value, true};
+    }
+
+private:
+    std::vector<std::uint32_t> key_, value_;
 };
 
 // Same cyclic order?
@@ -319,14 +343,6 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
 HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hole& hole, const HolePatchOptions& o) {
     HolePatch out;
     if (hole.loop.size() < 3) return out;
-    Local local;
-    std::unordered_map<std::uint32_t, std::uint32_t> toLocal;
-    auto localOf = [&](std::uint32_t g, bool canFill) {
-        const auto [it, fresh] = toLocal.emplace(g, static_cast<std::uint32_t>(local.pts.size()));
-        if (fresh) local.add(mesh.vertices.position(g), g, canFill);
-        return it->second;
-    };
-    for (std::uint32_t v : hole.loop) localOf(v, true);
     // The ring of faces about the border: the context the patch must fit against, and with the
     // patch all that smoothing and fairing read (the neighbours of a new point are new points
     // or border vertices, whose neighbours are the ring's).
@@ -335,6 +351,16 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
         for (std::uint32_t f : around.of(v)) ring.push_back(f);
     std::sort(ring.begin(), ring.end());
     ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+    // Mesh vertices to local ones in the order first seen (border first), by a flat table:
+    // no allocation per vertex.
+    Local local;
+    FlatIndex toLocal(hole.loop.size() + 3 * ring.size());
+    auto localOf = [&](std::uint32_t g, bool canFill) {
+        const auto [id, fresh] = toLocal.insert(g, static_cast<std::uint32_t>(local.pts.size()));
+        if (fresh) local.add(mesh.vertices.position(g), g, canFill);
+        return id;
+    };
+    for (std::uint32_t v : hole.loop) localOf(v, true);
     for (std::uint32_t f : ring) {
         const Triangle& t = mesh.triangles[f];
         local.faces.push_back({localOf(t[0], false), localOf(t[1], false), localOf(t[2], false)});
@@ -346,7 +372,7 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     // face closed by the crease carried across (hole_crease.h): the part on the other face is
     // then the next round's loop.
     std::vector<std::uint32_t> first;
-    for (std::uint32_t v : hole.loop) first.push_back(toLocal.at(v));
+    for (std::uint32_t v : hole.loop) first.push_back(toLocal.insert(v, 0).first);
     std::vector<std::uint8_t> crease;
     if (o.keepCreases) {
         const std::vector<Eigen::Vector3f> normal = faceNormals(local);
