@@ -35,59 +35,109 @@ VertexFaces vertexFaces(const IndexedMesh& mesh) {
     return vf;
 }
 
-VertexFaces borderVertexFaces(const IndexedMesh& mesh) {
-    // One array the size of the mesh (the sums, then each border vertex's place in the table)
-    // and passes over the faces, nothing else of the mesh's size: on a large mesh with small
-    // holes this pass is most of hole filling's fixed cost, and fresh memory costs a page
-    // fault per 4 KiB: 32-bit sums, half the pages of 64-bit ones (in the benchmark's fresh
-    // child, 217k vertices: 435 faults and 7-9 ms without huge pages).
-    //
-    // Why 32 bits are enough: about a vertex with one gap in its fan the faces run in a chain,
-    // each face's "after" neighbour being the next face's "before" one, so the sum is
-    // h(last after) - h(first before), the two border neighbours: different vertices, and h is
-    // a bijection, so the sum is never zero (exact). Only a vertex with two or more gaps (loops
-    // touching at a vertex) can sum to zero, by a collision of probability 2^-32.
-    const std::size_t nv = mesh.vertices.size(), nf = mesh.triangles.size();
-    auto hash = [](std::uint32_t x) {  // lowbias32 (C. Wellons): a bijection that mixes all bits
-        x ^= x >> 16;
-        x *= 0x7feb352du;
-        x ^= x >> 15;
-        x *= 0x846ca68bu;
-        return x ^ (x >> 16);
-    };
-    std::vector<std::uint32_t> sum(nv, 0);
-    for (std::size_t f = 0; f < nf; ++f) {
-        const Triangle& t = mesh.triangles[f];
-        const std::uint32_t h0 = hash(t[0]), h1 = hash(t[1]), h2 = hash(t[2]);
-        sum[t[0]] += h1 - h2;
-        sum[t[1]] += h2 - h0;
-        sum[t[2]] += h0 - h1;
+namespace {
+
+std::uint32_t lowbias32(std::uint32_t x) {  // C. Wellons: a bijection that mixes all bits
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    return x ^ (x >> 16);
+}
+
+// The border pass with sums of `Sum` bits (std::uint16_t or std::uint32_t) of the top bits
+// of lowbias32: the vertices whose sum is not zero, ascending.
+template <class Sum>
+std::vector<std::uint32_t> unclosedFans(const IndexedMesh& mesh, std::vector<Sum>& sum) {
+    constexpr int kShift = 32 - 8 * static_cast<int>(sizeof(Sum));
+    const std::size_t nv = mesh.vertices.size();
+    sum.assign(nv, 0);
+    auto hash = [](std::uint32_t v) { return static_cast<Sum>(lowbias32(v) >> kShift); };
+    for (const Triangle& t : mesh.triangles) {
+        const Sum h0 = hash(t[0]), h1 = hash(t[1]), h2 = hash(t[2]);
+        sum[t[0]] = static_cast<Sum>(sum[t[0]] + h1 - h2);
+        sum[t[1]] = static_cast<Sum>(sum[t[1]] + h2 - h0);
+        sum[t[2]] = static_cast<Sum>(sum[t[2]] + h0 - h1);
     }
+    std::vector<std::uint32_t> out;
+    for (std::size_t v = 0; v < nv; ++v)
+        if (sum[v] != 0) out.push_back(static_cast<std::uint32_t>(v));
+    return out;
+}
+
+// The faces of the listed vertices (flag[v] != 0 exactly for them), in CSR form.
+template <class Flag>
+VertexFaces listFaces(const IndexedMesh& mesh, std::vector<std::uint32_t> vertices, const std::vector<Flag>& flag) {
     VertexFaces vf;
     vf.sparse = true;
-    for (std::size_t v = 0; v < nv; ++v)
-        if (sum[v] != 0) vf.vertex.push_back(static_cast<std::uint32_t>(v));
-    // sum[v] becomes 1 + v's place among the border vertices (0: not on a border; vertex
-    // indices are 32-bit, so the places fit).
-    for (std::size_t i = 0; i < vf.vertex.size(); ++i) sum[vf.vertex[i]] = static_cast<std::uint32_t>(i + 1);
+    vf.vertex = std::move(vertices);
+    auto place = [&](std::uint32_t v) {
+        return static_cast<std::size_t>(std::lower_bound(vf.vertex.begin(), vf.vertex.end(), v) - vf.vertex.begin());
+    };
     vf.start.assign(vf.vertex.size() + 1, 0);
-    std::vector<std::uint32_t> near;  // faces at a border vertex, ascending
-    for (std::size_t f = 0; f < nf; ++f) {
+    std::vector<std::uint32_t> near;  // faces at a listed vertex, ascending
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
         const Triangle& t = mesh.triangles[f];
-        const std::uint32_t s0 = sum[t[0]], s1 = sum[t[1]], s2 = sum[t[2]];
-        if ((s0 | s1 | s2) == 0) continue;
+        if ((flag[t[0]] | flag[t[1]] | flag[t[2]]) == 0) continue;
         near.push_back(static_cast<std::uint32_t>(f));
-        if (s0) ++vf.start[s0];
-        if (s1) ++vf.start[s1];
-        if (s2) ++vf.start[s2];
+        for (std::uint32_t v : t)
+            if (flag[v]) ++vf.start[place(v) + 1];
     }
     for (std::size_t i = 0; i < vf.vertex.size(); ++i) vf.start[i + 1] += vf.start[i];
     vf.face.resize(vf.start.back());
     std::vector<std::uint32_t> fill(vf.start.begin(), vf.start.end() - 1);
     for (std::uint32_t f : near)
         for (std::uint32_t v : mesh.triangles[f])
-            if (const std::uint32_t s = sum[v]) vf.face[fill[s - 1]++] = f;
+            if (flag[v]) vf.face[fill[place(v)]++] = f;
     return vf;
+}
+
+// Does every border edge of a listed vertex lead to a listed vertex? An edge u-w of a listed
+// vertex u lies on a border when one face at u has it; w is then a border vertex too, and
+// missing from the list only when its sum collided to zero.
+template <class Flag>
+bool bordersComplete(const IndexedMesh& mesh, const VertexFaces& vf, const std::vector<Flag>& flag) {
+    std::vector<std::uint32_t> others;
+    for (std::size_t i = 0; i < vf.vertex.size(); ++i) {
+        const std::uint32_t u = vf.vertex[i];
+        others.clear();
+        for (std::uint32_t k = vf.start[i]; k < vf.start[i + 1]; ++k)
+            for (std::uint32_t w : mesh.triangles[vf.face[k]])
+                if (w != u && !flag[w]) others.push_back(w);
+        std::sort(others.begin(), others.end());
+        for (std::size_t a = 0; a < others.size();) {
+            std::size_t b = a;
+            while (b < others.size() && others[b] == others[a]) ++b;
+            if (b - a == 1) return false;  // an edge with one face, to an unlisted vertex
+            a = b;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+VertexFaces borderVertexFaces(const IndexedMesh& mesh) {
+    // One array the size of the mesh (the sums, then each vertex's flag) and passes over the
+    // faces, nothing else of the mesh's size: on a large mesh with small holes this pass is
+    // most of hole filling's fixed cost, and fresh memory costs a page fault per 4 KiB (in the
+    // benchmark's forked child a copy-on-write fault, 20-40 us on this machine): 16-bit sums,
+    // half the pages of 32-bit ones (217k vertices: 213 -> 107 pages).
+    //
+    // About a vertex with one gap in its fan the faces run in a chain, each face's "after"
+    // neighbour being the next face's "before" one, so the sum is h(last after) - h(first
+    // before) of the gap's two border neighbours: zero only when their 16-bit hashes collide
+    // (probability 2^-16; with two or more gaps, the same). A border vertex missed so is seen
+    // from its border neighbours, whose edge to it has one face; then the pass is done again
+    // with 32-bit sums of a bijective hash (exact at one gap, 2^-32 with more).
+    std::vector<std::uint16_t> sum16;
+    std::vector<std::uint32_t> vertices = unclosedFans(mesh, sum16);
+    VertexFaces vf = listFaces(mesh, vertices, sum16);
+    if (bordersComplete(mesh, vf, sum16)) return vf;
+    sum16 = {};
+    std::vector<std::uint32_t> sum32;
+    vertices = unclosedFans(mesh, sum32);
+    return listFaces(mesh, std::move(vertices), sum32);
 }
 
 void measureLoop(std::span<const Eigen::Vector3f> p, Hole& h) {

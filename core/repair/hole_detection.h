@@ -40,12 +40,15 @@ VertexFaces vertexFaces(const IndexedMesh& mesh);
 // The same, but only for the vertices on a border (the ring of faces about every hole, all
 // that hole filling reads); other vertices list no faces. Much cheaper than the whole table on
 // a large mesh with small holes: the border vertices are found in one pass over the faces,
-// each vertex summing a 32-bit hash (a bijection) of the vertex after it in each of its faces
-// and subtracting that of the vertex before it. About a closed fan every neighbour comes once
+// each vertex summing a 16-bit hash of the vertex after it in each of its faces and
+// subtracting that of the vertex before it. About a closed fan every neighbour comes once
 // after and once before, so the sum is zero; about a border with one gap the sum is the
-// difference of the hashes of the gap's two border neighbours, never zero; only at a vertex
-// with two or more gaps can it be zero, by a hash collision (probability 2^-32 per such vertex). Vertices with a nonzero sum (on a border, or where
-// the surface is not manifold) get their faces, and findHoles checks their edges exactly.
+// difference of the hashes of the gap's two border neighbours, zero only by a collision
+// (probability 2^-16). A border vertex missed so is caught from its border neighbours (their
+// edge to it has one face), and the pass is then done again with 32-bit sums of a bijective
+// hash, exact at one gap (2^-32 with two or more). Vertices with a nonzero sum (on a border,
+// or where the surface is not manifold) get their faces, and findHoles checks their edges
+// exactly.
 VertexFaces borderVertexFaces(const IndexedMesh& mesh);
 
 struct Hole {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -139,6 +140,42 @@ TEST(HoleDetection, FindsEachLoopWithItsFigures) {
         else if (h.diameter < 5.7) EXPECT_NEAR(h.diameter, std::sqrt(32.0), 1e-4);
         else EXPECT_NEAR(h.diameter, std::sqrt(40.0), 1e-4);
     }
+}
+
+TEST(HoleDetection, ABorderVertexWhoseSumCollidesIsStillFound) {
+    // The border pass sums 16-bit hashes (the top half of lowbias32): a vertex whose gap lies
+    // between two neighbours with the same 16-bit hash sums to zero and is missed. Its border
+    // neighbours see that, and the pass is done again with 32-bit sums. A fan about vertex 0
+    // with one gap, between vertices a and b chosen so that their hashes collide: the one loop
+    // is found, through vertex 0.
+    auto top16 = [](std::uint32_t x) {
+        x ^= x >> 16;
+        x *= 0x7feb352du;
+        x ^= x >> 15;
+        x *= 0x846ca68bu;
+        return (x ^ (x >> 16)) >> 16;
+    };
+    std::vector<std::uint32_t> seen(1u << 16, 0);
+    std::uint32_t a = 0, b = 0;
+    for (std::uint32_t v = 5; b == 0; ++v) {
+        const std::uint32_t h = top16(v);
+        if (seen[h]) a = seen[h], b = v;
+        else seen[h] = v;
+    }
+    IndexedMesh m;
+    m.vertices = PointCloud(b + 1);
+    // Vertex 0 in the middle; the ring a, 1, 2, 3, 4, b about it, the gap between b and a.
+    const std::uint32_t ring[] = {a, 1, 2, 3, 4, b};
+    m.vertices.setPosition(0, Eigen::Vector3f::Zero());
+    for (int i = 0; i < 6; ++i) {
+        const float t = 0.9f * std::numbers::pi_v<float> * static_cast<float>(i) / 3.f;
+        m.vertices.setPosition(ring[i], Eigen::Vector3f(std::cos(t), std::sin(t), 0.f));
+    }
+    for (int i = 0; i < 5; ++i) m.triangles.push_back({0, ring[i], ring[i + 1]});
+    const auto holes = findHoles(m);
+    ASSERT_EQ(holes.size(), 1u);
+    EXPECT_EQ(holes[0].edges(), 7u);
+    EXPECT_NE(std::find(holes[0].loop.begin(), holes[0].loop.end(), 0u), holes[0].loop.end());
 }
 
 TEST(FillHoles, FlatHoleIsClosedInItsPlane) {
