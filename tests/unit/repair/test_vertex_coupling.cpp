@@ -178,6 +178,43 @@ TEST(HoleDetection, ABorderVertexWhoseSumCollidesIsStillFound) {
     EXPECT_NE(std::find(holes[0].loop.begin(), holes[0].loop.end(), 0u), holes[0].loop.end());
 }
 
+// Known failure, kept as the case for the next attempt (issue 4, "no self-intersections"): a
+// thin face poking into a round hole from its border (14 degrees at its tip, 4 units long),
+// about which the patch must turn through nearly a full circle. The patch overlaps itself
+// near the tip (23 pairs in one plane, 3 units of area too much, a face turned over): the
+// same kind of corner as Fig. 12's scraper without fairing, whose pairs come from the
+// triangulation, not from smoothing (they are there with smoothing off too). Wrapping the tip with
+// new points first (sectors of 120 degrees) took the scraper's pairs to 0 but gave 31 here:
+// not kept.
+TEST(FillHoles, DISABLED_ASpikeIntoTheHoleIsFilledWithoutOverlaps) {
+    IndexedMesh m = grid(30, [](float x, float y) {
+        const float dx = x - 15, dy = y - 15;
+        return dx * dx + dy * dy < 64;
+    });
+    const auto id = [](int x, int y) { return static_cast<std::uint32_t>(y * 31 + x); };
+    const auto apex = static_cast<std::uint32_t>(m.vertices.size());
+    m.vertices.addPoint(Eigen::Vector3f(19.f, 15.5f, 0.f));
+    m.triangles.push_back({id(23, 15), id(23, 16), apex});
+    HoleFillingOptions o;
+    o.maxHoleEdges = 100;  // the grid's outer border stays open
+    const HoleFillingReport r = fillHoles(m, o);
+    EXPECT_EQ(r.holesFilled, 1u);
+    std::vector<std::uint32_t> added;
+    for (std::uint32_t f = 0; f < m.triangles.size(); ++f)
+        if (m.faceLabels[f] == kLabelFilled) added.push_back(f);
+    EXPECT_EQ(findSelfIntersections(m, added).pairs, 0u);
+    const MeshStats s = computeMeshStats(m);
+    EXPECT_NEAR(s.area, 900.0, 1e-2);  // the patch covers the hole and nothing more
+    EXPECT_EQ(s.nonManifoldEdges, 0u);
+    EXPECT_EQ(s.inconsistentEdges, 0u);
+    for (std::uint32_t f : added) {
+        const Triangle& t = m.triangles[f];
+        const Eigen::Vector3f n = (m.vertices.position(t[1]) - m.vertices.position(t[0]))
+                                      .cross(m.vertices.position(t[2]) - m.vertices.position(t[0]));
+        EXPECT_GT(n.z(), 0.f);
+    }
+}
+
 TEST(FillHoles, FlatHoleIsClosedInItsPlane) {
     IndexedMesh m = grid(30, [](float x, float y) {
         const float dx = x - 15, dy = y - 15;
