@@ -4,7 +4,6 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
-#include <unordered_map>
 
 #include "base/error.h"
 #include "geometry/knn_index.h"
@@ -32,6 +31,31 @@ struct Local {
         fillable.push_back(canFill ? 1 : 0);
         return static_cast<std::uint32_t>(pts.size() - 1);
     }
+};
+
+// Mesh vertex ids to local ones: open addressing (linear probing) in a table of at least
+// twice the number of keys.
+class FlatIndex {
+public:
+    explicit FlatIndex(std::size_t keys) {
+        std::size_t cap = 16;
+        while (cap < 2 * keys) cap *= 2;
+        key_.assign(cap, kNone);
+        value_.resize(cap);
+    }
+    // The value of g, inserting `value` when g is new; and whether it was.
+    std::pair<std::uint32_t, bool> insert(std::uint32_t g, std::uint32_t value) {
+        const std::size_t mask = key_.size() - 1;
+        std::size_t s = (static_cast<std::size_t>(g) * 0x9e3779b97f4a7c15ull >> 32) & mask;
+        while (key_[s] != kNone && key_[s] != g) s = (s + 1) & mask;
+        if (key_[s] == g) return {value_[s], false};
+        key_[s] = g;
+        value_[s] = value;
+        return {value, true};
+    }
+
+private:
+    std::vector<std::uint32_t> key_, value_;
 };
 
 // Same cyclic order?
@@ -64,6 +88,25 @@ std::vector<Eigen::Vector3f> faceNormals(const Local& local) {
     for (auto& x : n)
         if (x.squaredNorm() > 0) x.normalize();
     return n;
+}
+
+// The normals the couple curves may follow (couple_curve.h): a vertex's area-weighted normal
+// where every face about it turns less than `maxDegrees` from it, zero elsewhere. A vertex
+// on a sharp crease (a hole reaching a thin blade's margin) has faces of both sides, and its
+// mean normal lies between them, in neither face's tangent plane: a curve leaving it along
+// that plane would bend off both faces.
+std::vector<Eigen::Vector3f> coherentNormals(const Local& local, const std::vector<Eigen::Vector3f>& normal,
+                                             float maxDegrees) {
+    const float cosMax = std::cos(maxDegrees * 3.14159265f / 180.f);
+    std::vector<Eigen::Vector3f> out = normal;
+    for (const Triangle& t : local.faces) {
+        Eigen::Vector3f a = (local.pts[t[1]] - local.pts[t[0]]).cross(local.pts[t[2]] - local.pts[t[0]]);
+        if (a.squaredNorm() == 0) continue;
+        a.normalize();
+        for (std::uint32_t v : t)
+            if (a.dot(normal[v]) < cosMax) out[v] = Eigen::Vector3f::Zero();
+    }
+    return out;
 }
 
 // The frames of a loop's vertices: the mean of the surface's normal at the vertex and the
@@ -215,6 +258,9 @@ std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
 std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loops,
                       const HolePatchOptions& o, bool closeOnly) {
     const std::vector<Eigen::Vector3f> surfaceNormal = faceNormals(local);
+    const std::vector<Eigen::Vector3f> curveNormal =
+        closeOnly || !o.coupling.curve.follow ? std::vector<Eigen::Vector3f>{}
+                                              : coherentNormals(local, surfaceNormal, o.coupling.curve.maxFanDegrees);
     std::vector<float> maxEdge(local.pts.size(), 0.f);
     std::vector<std::uint32_t> patchPoints;
     std::vector<float> spacing;
@@ -227,7 +273,13 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
         for (std::uint32_t v : loop) pos.push_back(local.pts[v]);
         const FittedPlane plane = fitPlane(pos);
         CouplingResult c;
-        if (!closeOnly) c = couplePoints(pos, o.coupling);
+        if (!closeOnly) {
+            // The surface's normals along the loop, for the couple curves (zero: not trusted).
+            std::vector<Eigen::Vector3f> nrm;
+            if (!curveNormal.empty())
+                for (std::uint32_t v : loop) nrm.push_back(curveNormal[v]);
+            c = couplePoints(pos, o.coupling, nrm);
+        }
         else {
             double per = 0;
             for (std::size_t i = 0; i < pos.size(); ++i) per += (pos[(i + 1) % pos.size()] - pos[i]).norm();
@@ -291,14 +343,6 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
 HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hole& hole, const HolePatchOptions& o) {
     HolePatch out;
     if (hole.loop.size() < 3) return out;
-    Local local;
-    std::unordered_map<std::uint32_t, std::uint32_t> toLocal;
-    auto localOf = [&](std::uint32_t g, bool canFill) {
-        const auto [it, fresh] = toLocal.emplace(g, static_cast<std::uint32_t>(local.pts.size()));
-        if (fresh) local.add(mesh.vertices.position(g), g, canFill);
-        return it->second;
-    };
-    for (std::uint32_t v : hole.loop) localOf(v, true);
     // The ring of faces about the border: the context the patch must fit against, and with the
     // patch all that smoothing and fairing read (the neighbours of a new point are new points
     // or border vertices, whose neighbours are the ring's).
@@ -307,6 +351,16 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
         for (std::uint32_t f : around.of(v)) ring.push_back(f);
     std::sort(ring.begin(), ring.end());
     ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+    // Mesh vertices to local ones in the order first seen (border first), by a flat table:
+    // no allocation per vertex.
+    Local local;
+    FlatIndex toLocal(hole.loop.size() + 3 * ring.size());
+    auto localOf = [&](std::uint32_t g, bool canFill) {
+        const auto [id, fresh] = toLocal.insert(g, static_cast<std::uint32_t>(local.pts.size()));
+        if (fresh) local.add(mesh.vertices.position(g), g, canFill);
+        return id;
+    };
+    for (std::uint32_t v : hole.loop) localOf(v, true);
     for (std::uint32_t f : ring) {
         const Triangle& t = mesh.triangles[f];
         local.faces.push_back({localOf(t[0], false), localOf(t[1], false), localOf(t[2], false)});
@@ -318,7 +372,7 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     // face closed by the crease carried across (hole_crease.h): the part on the other face is
     // then the next round's loop.
     std::vector<std::uint32_t> first;
-    for (std::uint32_t v : hole.loop) first.push_back(toLocal.at(v));
+    for (std::uint32_t v : hole.loop) first.push_back(toLocal.insert(v, 0).first);
     std::vector<std::uint8_t> crease;
     if (o.keepCreases) {
         const std::vector<Eigen::Vector3f> normal = faceNormals(local);

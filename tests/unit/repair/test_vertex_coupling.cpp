@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -76,6 +77,32 @@ TEST(VertexCoupling, NewPointsFillACircleEvenly) {
     }
 }
 
+TEST(VertexCoupling, CandidatesFollowTheBordersTangentPlanes) {
+    // A hole in a sphere of radius 10: its border the circle of latitude 30 degrees from the
+    // pole, the normals radial. The paper's straight couples put the candidates in the
+    // border's plane, up to 1.3 mm inside the sphere; the couple curves keep them on it.
+    const float R = 10.f, polar = 30.f * std::numbers::pi_v<float> / 180.f;
+    std::vector<Eigen::Vector3f> loop, normals;
+    for (const Eigen::Vector3f& p : circle(64, R * std::sin(polar))) {
+        loop.push_back(p + Eigen::Vector3f(0, 0, R * std::cos(polar)));
+        normals.push_back(loop.back().normalized());
+    }
+    const CouplingResult flat = couplePoints(loop);
+    const CouplingResult curved = couplePoints(loop, {}, normals);
+    float flatWorst = 0, curvedWorst = 0;
+    for (const auto& p : flat.newPoints) flatWorst = std::max(flatWorst, std::abs(p.norm() - R));
+    for (const auto& p : curved.newPoints) curvedWorst = std::max(curvedWorst, std::abs(p.norm() - R));
+    EXPECT_GT(flatWorst, 1.f);
+    EXPECT_LT(curvedWorst, 0.1f);  // L^4 / (128 R^3) for the longest couple, L = 10
+    EXPECT_GT(curved.newPoints.size(), flat.newPoints.size() / 2);
+    // A border on a plane: the curves are the paper's segments (to rounding).
+    const auto disc = circle(64, 10.f);
+    const std::vector<Eigen::Vector3f> up(disc.size(), Eigen::Vector3f(0, 0, 1));
+    const auto onPlane = couplePoints(disc, {}, up).newPoints, paper = couplePoints(disc).newPoints;
+    ASSERT_EQ(onPlane.size(), paper.size());
+    for (std::size_t i = 0; i < paper.size(); ++i) EXPECT_LT((onPlane[i] - paper[i]).norm(), 1e-4f);
+}
+
 TEST(VertexCoupling, NoPointsOutsideANonConvexContour) {
     // A C: the outer arc, then back along the inner arc; its mouth opens towards -x.
     std::vector<Eigen::Vector3f> loop;
@@ -112,6 +139,79 @@ TEST(HoleDetection, FindsEachLoopWithItsFigures) {
         if (h.edges() == 80) EXPECT_NEAR(h.diameter, 20 * std::sqrt(2.0), 1e-4);
         else if (h.diameter < 5.7) EXPECT_NEAR(h.diameter, std::sqrt(32.0), 1e-4);
         else EXPECT_NEAR(h.diameter, std::sqrt(40.0), 1e-4);
+    }
+}
+
+TEST(HoleDetection, ABorderVertexWhoseSumCollidesIsStillFound) {
+    // The border pass sums 16-bit hashes (the top half of lowbias32): a vertex whose gap lies
+    // between two neighbours with the same 16-bit hash sums to zero and is missed. Its border
+    // neighbours see that, and the pass is done again with 32-bit sums. A fan about vertex 0
+    // with one gap, between vertices a and b chosen so that their hashes collide: the one loop
+    // is found, through vertex 0.
+    auto top16 = [](std::uint32_t x) {
+        x ^= x >> 16;
+        x *= 0x7feb352du;
+        x ^= x >> 15;
+        x *= 0x846ca68bu;
+        return (x ^ (x >> 16)) >> 16;
+    };
+    std::vector<std::uint32_t> seen(1u << 16, 0);
+    std::uint32_t a = 0, b = 0;
+    for (std::uint32_t v = 5; b == 0; ++v) {
+        const std::uint32_t h = top16(v);
+        if (seen[h]) a = seen[h], b = v;
+        else seen[h] = v;
+    }
+    IndexedMesh m;
+    m.vertices = PointCloud(b + 1);
+    // Vertex 0 in the middle; the ring a, 1, 2, 3, 4, b about it, the gap between b and a.
+    const std::uint32_t ring[] = {a, 1, 2, 3, 4, b};
+    m.vertices.setPosition(0, Eigen::Vector3f::Zero());
+    for (int i = 0; i < 6; ++i) {
+        const float t = 0.9f * std::numbers::pi_v<float> * static_cast<float>(i) / 3.f;
+        m.vertices.setPosition(ring[i], Eigen::Vector3f(std::cos(t), std::sin(t), 0.f));
+    }
+    for (int i = 0; i < 5; ++i) m.triangles.push_back({0, ring[i], ring[i + 1]});
+    const auto holes = findHoles(m);
+    ASSERT_EQ(holes.size(), 1u);
+    EXPECT_EQ(holes[0].edges(), 7u);
+    EXPECT_NE(std::find(holes[0].loop.begin(), holes[0].loop.end(), 0u), holes[0].loop.end());
+}
+
+// Known failure, kept as the case for the next attempt (issue 4, "no self-intersections"): a
+// thin face poking into a round hole from its border (14 degrees at its tip, 4 units long),
+// about which the patch must turn through nearly a full circle. The patch overlaps itself
+// near the tip (23 pairs in one plane, 3 units of area too much, a face turned over): the
+// same kind of corner as Fig. 12's scraper without fairing, whose pairs come from the
+// triangulation, not from smoothing (they are there with smoothing off too). Wrapping the tip with
+// new points first (sectors of 120 degrees) took the scraper's pairs to 0 but gave 31 here:
+// not kept.
+TEST(FillHoles, DISABLED_ASpikeIntoTheHoleIsFilledWithoutOverlaps) {
+    IndexedMesh m = grid(30, [](float x, float y) {
+        const float dx = x - 15, dy = y - 15;
+        return dx * dx + dy * dy < 64;
+    });
+    const auto id = [](int x, int y) { return static_cast<std::uint32_t>(y * 31 + x); };
+    const auto apex = static_cast<std::uint32_t>(m.vertices.size());
+    m.vertices.addPoint(Eigen::Vector3f(19.f, 15.5f, 0.f));
+    m.triangles.push_back({id(23, 15), id(23, 16), apex});
+    HoleFillingOptions o;
+    o.maxHoleEdges = 100;  // the grid's outer border stays open
+    const HoleFillingReport r = fillHoles(m, o);
+    EXPECT_EQ(r.holesFilled, 1u);
+    std::vector<std::uint32_t> added;
+    for (std::uint32_t f = 0; f < m.triangles.size(); ++f)
+        if (m.faceLabels[f] == kLabelFilled) added.push_back(f);
+    EXPECT_EQ(findSelfIntersections(m, added).pairs, 0u);
+    const MeshStats s = computeMeshStats(m);
+    EXPECT_NEAR(s.area, 900.0, 1e-2);  // the patch covers the hole and nothing more
+    EXPECT_EQ(s.nonManifoldEdges, 0u);
+    EXPECT_EQ(s.inconsistentEdges, 0u);
+    for (std::uint32_t f : added) {
+        const Triangle& t = m.triangles[f];
+        const Eigen::Vector3f n = (m.vertices.position(t[1]) - m.vertices.position(t[0]))
+                                      .cross(m.vertices.position(t[2]) - m.vertices.position(t[0]));
+        EXPECT_GT(n.z(), 0.f);
     }
 }
 
