@@ -255,10 +255,34 @@ OrientationReport orientByFlooding(std::vector<Triangle>& faces, ForNeighbours f
     if (all.edges > 0 && !positions.empty()) {
         twisted.assign(nf, 0);
         constexpr int kRounds = 8;
+        // Faces lost: those on disagreeing edges and those cut. A round that loses more than the
+        // one before (a cut that was no twist, moving the lines elsewhere) is undone, and the
+        // rounds end there.
+        auto lost = [&](const Conflicts& c) {
+            std::vector<std::uint32_t> f = c.faces;
+            std::sort(f.begin(), f.end());
+            return static_cast<std::size_t>(std::unique(f.begin(), f.end()) - f.begin()) +
+                   static_cast<std::size_t>(std::count(twisted.begin(), twisted.end(), std::uint8_t{1}));
+        };
         for (int round = 0; round < kRounds && all.edges > 0; ++round) {
+            const std::vector<Triangle> keptFaces = faces;
+            const std::vector<std::uint8_t> keptState = state, keptTwisted = twisted;
+            std::vector<std::uint32_t> keptComponent;
+            if (component) keptComponent = *component;
+            const std::size_t keptParts = report.components, keptFlipped = report.flippedFaces, keptLost = lost(all);
             if (cutTwists(all.faces, faces, positions, forNeighbours, agrees, twisted) == 0) break;
             flood();  // again, around the cut faces; state keeps telling how each face came
-            all = check();
+            Conflicts next = check();
+            if (lost(next) >= keptLost) {
+                faces = keptFaces;
+                state = keptState;
+                twisted = keptTwisted;
+                if (component) *component = std::move(keptComponent);
+                report.components = keptParts;
+                report.flippedFaces = keptFlipped;
+                break;
+            }
+            all = std::move(next);
         }
         for (std::uint32_t f = 0; f < nf; ++f)
             if (twisted[f]) {
