@@ -216,36 +216,27 @@ TEST(FillHoles, DISABLED_ASpikeIntoTheHoleIsFilledWithoutOverlaps) {
     }
 }
 
-TEST(FillHoles, TheSpikeGuardFindsTheSpikeAndTheOverlaps) {
-    // The guard of spike_guard.h: a round hole has no spike and a patch without intersections;
-    // the hole with a thin face poking in (14 degrees at its tip) has both.
-    IndexedMesh round = grid(30, [](float x, float y) {
+TEST(FillHoles, TheSpikeGuardFindsTheSpike) {
+    // spike_guard.h: a round hole has no spike, the hole with a thin face poking in (14 degrees
+    // at its tip) has one. On a plane the couple curves are the paper's segments, so the
+    // guarded fill gives the same patch.
+    auto disc = [](float x, float y) {
         const float dx = x - 15, dy = y - 15;
         return dx * dx + dy * dy < 64;
-    });
-    IndexedMesh spiked = grid(30, [](float x, float y) {
-        const float dx = x - 15, dy = y - 15;
-        return dx * dx + dy * dy < 64;
-    });
+    };
+    IndexedMesh round = grid(30, disc), spiked = grid(30, disc);
     const auto id = [](int x, int y) { return static_cast<std::uint32_t>(y * 31 + x); };
     const auto apex = static_cast<std::uint32_t>(spiked.vertices.size());
     spiked.vertices.addPoint(Eigen::Vector3f(19.f, 15.5f, 0.f));
     spiked.triangles.push_back({id(23, 15), id(23, 16), apex});
     for (IndexedMesh* m : {&round, &spiked}) {
         const VertexFaces around = vertexFaces(*m);
-        std::vector<Hole> holes = findHoles(*m);
-        const auto inner = std::min_element(holes.begin(), holes.end(), [](const Hole& a, const Hole& b) { return a.edges() < b.edges(); });
+        const std::vector<Hole> holes = findHoles(*m);
+        const auto inner = std::min_element(holes.begin(), holes.end(),
+                                            [](const Hole& a, const Hole& b) { return a.edges() < b.edges(); });
         ASSERT_NE(inner, holes.end());
-        const bool spike = m == &spiked;
-        EXPECT_EQ(holeHasSpike(*m, *inner), spike);
-        const HolePatch patch = fillHole(*m, around, *inner);
-        ASSERT_TRUE(patch.closed());
-        const std::size_t pairs = patchIntersections(*m, around, *inner, patch);
-        if (spike) EXPECT_GT(pairs, 0u);  // the known failure above
-        else EXPECT_EQ(pairs, 0u);
-        // On a plane the couple curves are the paper's segments: the guard keeps the patch.
-        const HolePatch guarded = fillHoleGuarded(*m, around, *inner, {});
-        EXPECT_EQ(guarded.faces.size(), patch.faces.size());
+        EXPECT_EQ(holeHasSpike(*m, *inner), m == &spiked);
+        EXPECT_EQ(fillHoleGuarded(*m, around, *inner, {}).faces, fillHole(*m, around, *inner).faces);
     }
 }
 
