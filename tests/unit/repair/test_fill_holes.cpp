@@ -26,6 +26,17 @@ using namespace lithoscan::test;
 
 namespace {
 
+// A synthetic tool's ground truth at edge length `edge` (no cap on its faces).
+synth::StoneTool groundTruth(synth::ToolType type, double length, double edge) {
+    synth::ToolOptions to;
+    to.type = type;
+    to.length = length;
+    to.targetEdge = edge;
+    to.maxFaces = 100000000;
+    return synth::makeStoneTool(to);
+}
+
+
 struct Outcome {
     HoleFillingReport report;
     IndexedMesh mesh;
@@ -129,12 +140,8 @@ TEST(FillHoles, OnTheRoundedBreakOfAPotFragment) {
     // across it, up to 0.9 mm from the truth on the benchmark's pot fragment (three holes like
     // this one). The couple curves (couple_curve.h) follow the border's tangent planes, so the
     // patch stays within two spacings without fairing. Ground truth at 0.2 mm.
-    synth::ToolOptions to;
-    to.type = synth::ToolType::PotFragment;
-    to.length = 60;
-    to.targetEdge = 0.2;
-    to.maxFaces = 100000000;
-    const synth::StoneTool tool = synth::makeStoneTool(to);
+    constexpr double kEdge = 0.2;
+    const synth::StoneTool tool = groundTruth(synth::ToolType::PotFragment, 60, kEdge);
     const IndexedMesh& truth = tool.mesh;
     // The face on the break whose normal is nearest to 30 degrees from the top's (+z), in the
     // middle of the sherd's length.
@@ -156,7 +163,7 @@ TEST(FillHoles, OnTheRoundedBreakOfAPotFragment) {
         HoleFillingOptions o;
         o.fair = fair;
         const Outcome r = fillAndCheck(truth, truth, mesh.clone(), 1, o);
-        EXPECT_LE(r.patch.maxDistance, (fair ? 1 : 2) * to.targetEdge) << (fair ? "faired" : "smoothed");
+        EXPECT_LE(r.patch.maxDistance, (fair ? 1 : 2) * kEdge) << (fair ? "faired" : "smoothed");
     }
 }
 
@@ -262,12 +269,7 @@ TEST(FillHoles, AcrossTheSharpEdge) {
     // face is patched on its own and the edge stays sharp. Ground-truth meshes at the
     // benchmark's resolution.
     for (const auto& [type, length] : {std::pair{synth::ToolType::Arrowhead, 45.0}, std::pair{synth::ToolType::Knife, 118.0}}) {
-        synth::ToolOptions to;
-        to.type = type;
-        to.length = length;
-        to.targetEdge = 0.22;
-        to.maxFaces = 100000000;
-        const synth::StoneTool tool = synth::makeStoneTool(to);
+        const synth::StoneTool tool = groundTruth(type, length, 0.22);
         const Eigen::Vector3f c = sharpestEdge(tool).position;
         IndexedMesh mesh = tool.mesh.clone();
         ASSERT_GT(cutFaces(mesh, ball(c, 1.5f)), 100u);
@@ -476,12 +478,7 @@ TEST(FillHoles, AHoleWhoseOpenBorderGrowsIsGivenUpAndLeftAsItWas) {
     // was. The ball across the arrowhead's edge takes more than one round (the crease splits
     // it: the other face is the next round's), so with the threshold at zero it is given up;
     // with the default it is filled.
-    synth::ToolOptions to;
-    to.type = synth::ToolType::Arrowhead;
-    to.length = 45.0;
-    to.targetEdge = 0.22;
-    to.maxFaces = 100000000;
-    const synth::StoneTool tool = synth::makeStoneTool(to);
+    const synth::StoneTool tool = groundTruth(synth::ToolType::Arrowhead, 45.0, 0.22);
     IndexedMesh mesh = tool.mesh.clone();
     ASSERT_GT(cutFaces(mesh, ball(sharpestEdge(tool).position, 1.5f)), 100u);
     const std::vector<Hole> before = findHoles(mesh);
