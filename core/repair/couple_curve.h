@@ -20,6 +20,14 @@
 
 namespace lithoscan {
 
+// The cubic Hermite curve from p (tangent tp) to q (tangent tq) at s in [0, 1]: the couple
+// curves below and the crease carried across a hole (hole_crease.cpp).
+inline Eigen::Vector3f cubicHermite(const Eigen::Vector3f& p, const Eigen::Vector3f& tp, const Eigen::Vector3f& q,
+                                    const Eigen::Vector3f& tq, float s) noexcept {
+    const float s2 = s * s, s3 = s2 * s;
+    return (2 * s3 - 3 * s2 + 1) * p + (s3 - 2 * s2 + s) * tp + (-2 * s3 + 3 * s2) * q + (s3 - s2) * tq;
+}
+
 struct CoupleCurveOptions {
     bool follow = true;        // false: the paper's straight segments
     float maxDegrees = 60.f;   // an end's normal at most this far from the loop's mean normal,
@@ -39,8 +47,7 @@ public:
     // s in [0, 1]: a at 0, b at 1.
     Eigen::Vector3f at(float s) const noexcept {
         if (straight_) return a_ + s * (b_ - a_);
-        const float s2 = s * s, s3 = s2 * s;
-        return (2 * s3 - 3 * s2 + 1) * a_ + (s3 - 2 * s2 + s) * ta_ + (-2 * s3 + 3 * s2) * b_ + (s3 - s2) * tb_;
+        return cubicHermite(a_, ta_, b_, tb_, s);
     }
 
 private:

@@ -1,5 +1,7 @@
 #include "repair/hole_crease.h"
 
+#include "repair/couple_curve.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -83,10 +85,7 @@ CreaseSplit findCrease(std::span<const Eigen::Vector3f> loop, std::span<const Ei
     tq = tq.normalized() * length;
     if (tp.dot(chord) < 0) tp = -tp;
     if (tq.dot(chord) < 0) tq = -tq;
-    auto curve = [&](float s) {
-        const float s2 = s * s, s3 = s2 * s;
-        return Eigen::Vector3f((2 * s3 - 3 * s2 + 1) * p + (s3 - 2 * s2 + s) * tp + (-2 * s3 + 3 * s2) * q + (s3 - s2) * tq);
-    };
+    auto curve = [&](float s) { return cubicHermite(p, tp, q, tq, s); };
     // Arc length from a fine polyline, then points at about l apart (k = ceil(L / l), as the
     // candidates of equation (5)).
     constexpr int kFine = 64;

@@ -1,6 +1,5 @@
 #include "repair/spike_guard.h"
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 
