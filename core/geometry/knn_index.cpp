@@ -1,6 +1,7 @@
 #include "geometry/knn_index.h"
 
 #include "base/error.h"
+#include "geometry/grid_neighbors.h"
 
 #include <algorithm>
 #include <cmath>
@@ -31,6 +32,31 @@ using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<fl
 // Leaf size: for the k of 10-30 that the stages use, 20 builds 15 % faster than 10 and
 // answers 5 % faster (1M scan points, k = 12); 6 and 32 were slower.
 constexpr std::size_t kLeafSize = 20;
+
+
+// One row of an all-neighbours table from the tree: the k + 1 nearest, the point itself left
+// out. It is usually first, but duplicates may come before it: it is dropped wherever it
+// stands, otherwise the farthest is.
+struct RowSearch {
+    std::size_t k;
+    std::vector<std::uint32_t> idx;
+    std::vector<float> d2;
+    explicit RowSearch(std::size_t k_) : k(k_), idx(k_ + 1), d2(k_ + 1) {}
+    void fill(const Tree& tree, const std::vector<Eigen::Vector3f>& pts, std::size_t i, NeighborTable& table) {
+        const std::size_t found = tree.knnSearch(pts[i].data(), k + 1, idx.data(), d2.data());
+        std::size_t out = i * k, taken = 0;
+        bool skipped = false;
+        for (std::size_t j = 0; j < found && taken < k; ++j) {
+            if (!skipped && idx[j] == i) {
+                skipped = true;
+                continue;
+            }
+            table.index[out + taken] = idx[j];
+            table.squaredDistance[out + taken] = d2[j];
+            ++taken;
+        }
+    }
+};
 
 }  // namespace
 
@@ -148,24 +174,27 @@ void KnnIndex::allNeighborsInto(NeighborTable& table, const Progress& progress) 
         progress.throwIfCancelled();
         const std::size_t end = std::min(n, begin + chunk * 8);
         tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, 1024), [&](const auto& range) {
-            std::vector<std::uint32_t> idx(k + 1);
-            std::vector<float> d2(k + 1);
-            for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                const std::size_t found = impl_->tree.knnSearch(impl_->data.pts[i].data(), k + 1, idx.data(), d2.data());
-                // The point itself is usually first, but duplicates may come before it: drop i
-                // wherever it stands, otherwise drop the farthest.
-                std::size_t out = i * k, taken = 0;
-                bool skipped = false;
-                for (std::size_t j = 0; j < found && taken < k; ++j) {
-                    if (!skipped && idx[j] == i) { skipped = true; continue; }
-                    table.index[out + taken] = idx[j];
-                    table.squaredDistance[out + taken] = d2[j];
-                    ++taken;
-                }
-            }
+            RowSearch search(k);
+            for (std::size_t i = range.begin(); i != range.end(); ++i) search.fill(impl_->tree, impl_->data.pts, i, table);
         });
         progress.report(static_cast<double>(end) / static_cast<double>(n), "neighbours");
     }
+}
+
+void KnnIndex::neighborRowsInto(NeighborTable& table, std::span<const std::uint32_t> rows,
+                                const Progress& progress) const {
+    const std::size_t n = size(), k = table.k;
+    if (n < 2 || k == 0 || rows.empty()) return;
+    if (k > n - 1 || table.index.size() != n * k || table.squaredDistance.size() != n * k)
+        throw InvalidArgument("neighborRowsInto: the table is not sized for this index");
+    progress.throwIfCancelled();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows.size(), 256), [&](const auto& range) {
+        RowSearch search(k);
+        for (std::size_t r = range.begin(); r != range.end(); ++r) {
+            if (rows[r] >= n) throw InvalidArgument("neighborRowsInto: a row is not a point of this index");
+            search.fill(impl_->tree, impl_->data.pts, rows[r], table);
+        }
+    });
 }
 
 std::pair<KnnIndex, NeighborTable> indexWithNeighbors(std::span<const Eigen::Vector3f> points, std::size_t k,
@@ -173,16 +202,19 @@ std::pair<KnnIndex, NeighborTable> indexWithNeighbors(std::span<const Eigen::Vec
     std::optional<KnnIndex> index;
     NeighborTable table;
     const std::size_t n = points.size();
+    std::vector<std::uint32_t> left;
+    if (n >= 2) {
+        table.k = std::min(k, n - 1);
+        table.index.resize(n * table.k);
+        table.squaredDistance.resize(n * table.k);
+    }
+    // The grid proves nearly every row (gridAllNeighbors) while one thread builds the tree for
+    // the rest and for the callers' later queries.
     tbb::parallel_invoke([&] { index.emplace(points); },
                          [&] {
-                             if (n < 2) return;
-                             table.k = std::min(k, n - 1);
-                             table.index.resize(n * table.k);
-                             table.squaredDistance.resize(n * table.k);
-                             std::fill(table.index.begin(), table.index.end(), 0u);
-                             std::fill(table.squaredDistance.begin(), table.squaredDistance.end(), 0.f);
+                             if (n >= 2) left = gridAllNeighbors(points, table, progress);
                          });
-    index->allNeighborsInto(table, progress);
+    if (!left.empty()) index->neighborRowsInto(table, left, progress);
     return {std::move(*index), std::move(table)};
 }
 

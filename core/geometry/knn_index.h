@@ -69,16 +69,19 @@ public:
     NeighborTable allNeighbors(std::size_t k, const Progress& progress = {}) const;
     // The same into a table whose k is set and whose arrays are sized for every point already.
     void allNeighborsInto(NeighborTable& table, const Progress& progress = {}) const;
+    // The same for the listed rows only (indices of indexed points); the table's other rows
+    // are left as they are.
+    void neighborRowsInto(NeighborTable& table, std::span<const std::uint32_t> rows, const Progress& progress = {}) const;
 
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
 
-// KnnIndex(points) and its allNeighbors(k). nanoflann builds the tree on one thread; the table's
-// pages, 8 bytes a neighbour of fresh memory that the kernel has to clear as they are first
-// touched (on this project's virtual machine at about 0.5 GB/s), are touched on another
-// meanwhile instead of during the search.
+// KnnIndex(points) and its allNeighbors(k), the same table. nanoflann builds the tree on one
+// thread while a uniform grid finds the rows on the other (gridAllNeighbors: four times as
+// fast for a scan); the tree then searches the few rows that the grid could not prove.
+// Fastest for points in a spatial order (mortonOrder).
 std::pair<KnnIndex, NeighborTable> indexWithNeighbors(std::span<const Eigen::Vector3f> points, std::size_t k,
                                                       const Progress& progress = {});
 

@@ -1,6 +1,6 @@
 #include "geometry/spatial_order.h"
 
-#include "base/uninitialized_allocator.h"
+#include "geometry/radix_sort.h"
 
 #include <algorithm>
 
@@ -22,13 +22,7 @@ std::vector<std::uint32_t> mortonOrder(const PointCloud& cloud) {
         x = (x | x << 2) & 0x1249249249249249ULL;
         return x;
     };
-    // Written in parallel below: a trivial struct (std::pair would zero itself) in storage that
-    // is not zero-filled serially first.
-    struct Key {
-        std::uint64_t code;
-        std::uint32_t index;
-    };
-    std::vector<Key, UninitializedAllocator<Key>> keys(n);
+    KeyedIndices keys(n);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192), [&](const auto& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             const Eigen::Vector3f q = (cloud.position(i) - box.min).cwiseQuotient(extent) * 2097151.f;
@@ -38,21 +32,8 @@ std::vector<std::uint32_t> mortonOrder(const PointCloud& cloud) {
             keys[i] = {code, static_cast<std::uint32_t>(i)};
         }
     });
-    // Least-significant-digit radix sort on the code, four 16-bit digits: stable, so points
-    // with the same code stay in index order (as sorting by code then index would leave them),
-    // and three times as fast as tbb::parallel_sort on two cores (1M points: 0.03 s against
-    // 0.09 s), which this step, the first of every reconstruction, was spending.
-    {
-        std::vector<Key, UninitializedAllocator<Key>> other(n);
-        std::vector<std::uint32_t> start(65537);
-        for (int shift = 0; shift < 64; shift += 16) {
-            std::fill(start.begin(), start.end(), 0u);
-            for (const Key& k : keys) ++start[((k.code >> shift) & 0xffff) + 1];
-            for (std::size_t d = 0; d < 65536; ++d) start[d + 1] += start[d];
-            for (const Key& k : keys) other[start[(k.code >> shift) & 0xffff]++] = k;
-            keys.swap(other);
-        }
-    }
+    // Stable, so points with the same code stay in index order.
+    radixSortByKey(keys);
     std::vector<std::uint32_t> order(n);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 65536), [&](const auto& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) order[i] = keys[i].index;
