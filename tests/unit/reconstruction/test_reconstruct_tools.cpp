@@ -71,16 +71,15 @@ TEST_P(ToolReconstruction, MeetsTheQualityTargets) {
 
     // Distance to the ground truth: 95th percentile within one spacing, maximum within three.
     // Triangles facing away from the surface under them (at a sharp margin, from both sides'
-    // normals within 0.1 mm, five times the noise): the paper's target is none. Measured: 0 on
-    // the arrowhead, chopper, hand axe and pot fragment; 3 on the knife, all on the margin: two
-    // slivers 0.025-0.03 mm high (about the noise, so their normals are noise) and one face
-    // standing 95 degrees from the surface; 1 on the scraper, a gap patch turned over on its
-    // retouched front (a real error, 0.1 mm high). The bound is that count, not a share of the
-    // faces (it was 0.1 %, about 80-280 here): a new wrong triangle shows.
+    // normals within 0.1 mm, five times the noise): the paper's target is none. Measured
+    // (2026-12-14): 0 on the arrowhead, scraper, chopper, hand axe and pot fragment; 2 on the
+    // knife, both slivers on the margin about 0.025 mm high (the noise; 0.006 mm^2), standing
+    // at 95 and 120 degrees. The bound is that count, not a share of the faces: a new wrong
+    // triangle shows.
     const SurfaceComparison cmp = compareWithReference(mesh, SurfaceDistance(truth.mesh), 0.1f);
     EXPECT_LE(cmp.p95Distance, kSpacing);
     EXPECT_LE(cmp.maxDistance, 3 * kSpacing);
-    EXPECT_LE(cmp.wrongTriangles, 3u) << cmp.wrongTriangles << " wrong";
+    EXPECT_LE(cmp.wrongTriangles, 2u) << cmp.wrongTriangles << " wrong";
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryType, ToolReconstruction,
