@@ -148,7 +148,10 @@ std::vector<std::uint32_t> gridAllNeighbors(std::span<const Eigen::Vector3f> pts
         throw InvalidArgument("gridAllNeighbors: the table is not sized for these points");
 
     Aabb box;
-    for (const auto& p : pts) box.extend(p);
+    for (const auto& p : pts) {
+        if (!p.allFinite()) return everyPoint();  // no cell for it: the tree's answer, whatever it is
+        box.extend(p);
+    }
     // Sort into cells, then correct the size until the cells hold about kPointsPerCell points
     // (on a surface a cell's count grows with the square of its size); a cloud in no spatial
     // order starts far too coarse and needs the corrections.
@@ -178,7 +181,7 @@ std::vector<std::uint32_t> gridAllNeighbors(std::span<const Eigen::Vector3f> pts
     for (int dx = -1, r = 0; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy, ++r)
             offset[r] = (dx * static_cast<std::int64_t>(g.ny) + dy) * static_cast<std::int64_t>(g.nz) - 1;
-    std::swap(offset[0], offset[4]);  // the point's own run first: near candidates fill the row sooner
+    std::swap(offset[0], offset[4]);  // the point's own run first: its place among the distances is then known
     // Rounding of cell coordinates: a point can sit this far on the wrong side of its cell's face.
     const double slack = 1e-4 * g.h + 4e-6 * static_cast<double>(box.size().maxCoeff());
 
