@@ -113,7 +113,8 @@ bool TriangleAssembly::fits(const Triangle& t, bool checkSectors) const {
         const Eigen::Vector3f& fb = frame_[t[(k + 1) % 3]];
         if (nt.dot(fa) * nt.dot(fb) * fa.dot(fb) < 0.f) return false;
     }
-    return sectorFree(t[0], t[1], t[2]) && sectorFree(t[1], t[2], t[0]) && sectorFree(t[2], t[0], t[1]);
+    return sectorFree(t[0], t[1], t[2]) && sectorFree(t[1], t[2], t[0]) && sectorFree(t[2], t[0], t[1]) &&
+           !(obstacle_ && obstacle_(t));
 }
 
 void TriangleAssembly::insert(const Triangle& t) {
@@ -210,7 +211,9 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
             // share an edge with a third, so only vertices that an earlier pass gave faces
             // need the test.
             const bool earlier = touched[t[0]] || touched[t[1]] || touched[t[2]];
-            if (!earlier || fits(t)) {
+            // The obstacles (setObstacleTest) are the one test that a triangle away from
+            // every earlier face can fail.
+            if (earlier ? fits(t) : !(obstacle_ && obstacle_(t))) {
                 insert(t);
                 ++counts_.byThree;
             } else {
@@ -632,6 +635,7 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
     for (std::size_t i = 0; i < m; ++i) perimeter += (points_[loop[(i + 1) % m]] - points_[loop[i]]).norm();
     const double unit = static_cast<double>(m) * perimeter * perimeter;
     const double foldPenalty = 2.0 * static_cast<double>(m) * unit;
+    const bool checkObstacles = obstacle_ && m <= kObstacleLoopEdges;
     auto area = [&](std::size_t i, std::size_t j, std::size_t k) {
         const Eigen::Vector3f n = (points_[loop[j]] - points_[loop[i]]).cross(points_[loop[k]] - points_[loop[i]]);
         double a = 0.5 * n.norm();
@@ -639,7 +643,9 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
                           (i == 0 && k == m - 1 && foldsAt(loop[k], loop[i], n));
         const bool upsideDown = guardTurnedOver_ && n.dot(cornerNormal_[i]) < 0.f && n.dot(cornerNormal_[j]) < 0.f &&
                                 n.dot(cornerNormal_[k]) < 0.f;
-        if (fold) a += foldPenalty;  // only when nothing else closes the loop
+        // A face that cuts an obstacle is as wrong as a fold.
+        const bool cuts = checkObstacles && obstacle_({loop[i], loop[j], loop[k]});
+        if (fold || cuts) a += foldPenalty;  // only when nothing else closes the loop
         if (upsideDown) a += unit;   // likewise, and before a fold
         return a;
     };

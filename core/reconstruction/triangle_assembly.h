@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -38,6 +39,16 @@ public:
     // without votes or tests, before any pass; later passes must fit against them. Not used by
     // the reconstruction.
     void addFixedFaces(std::span<const Triangle> faces);
+
+    // A test of triangles against what must not be cut (hole filling: the faces about the
+    // hole, which a triangle of points on both sides of a thin spike can lie over without
+    // sharing a vertex with them, so that no sector test sees it). Proposals it refuses are
+    // not taken, and closeSmallLoops takes a patch with such a face only where no other
+    // closes the gap (up to kObstacleLoopEdges edges; longer gaps are closed by area and
+    // folds alone: the test would run for every one of the m^3 / 6 triangles). Not used by
+    // the reconstruction.
+    void setObstacleTest(std::function<bool(const Triangle&)> cuts) { obstacle_ = std::move(cuts); }
+    static constexpr std::size_t kObstacleLoopEdges = 40;
 
     // Sets the normal about which a vertex's sectors are measured in the coming pass.
     void setFrameNormal(std::uint32_t v, const Eigen::Vector3f& n) { frame_[v] = n; }
@@ -109,6 +120,7 @@ private:
     bool lastRound_ = true;  // closeLoop closes a loop even with faces turned over
     std::vector<std::uint32_t> overlapping_;  // faces on the edges of a patch that only fits turned over
     std::vector<std::uint32_t> blockers_;  // faces in the way of a gap's patch (closeLoop)
+    std::function<bool(const Triangle&)> obstacle_;
     std::uint8_t pass_ = 0;
     VertexFans vertexFaces_;
     Counts counts_;

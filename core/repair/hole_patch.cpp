@@ -10,6 +10,7 @@
 #include "reconstruction/local_delaunay.h"
 #include "reconstruction/triangle_assembly.h"
 #include "repair/hole_crease.h"
+#include "repair/patch_obstacles.h"
 #include "repair/smoothing.h"
 
 namespace lithoscan {
@@ -318,6 +319,13 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
 
     TriangleAssembly assembly(local.pts, frames);
     assembly.addFixedFaces(local.faces);
+    // The faces about the hole (and those of earlier rounds) must not be cut: the rings do
+    // not see them (patch_obstacles.h).
+    float meanSpacing = 0.f;
+    for (float s : spacing) meanSpacing += s;
+    meanSpacing = spacing.empty() ? 1.f : meanSpacing / static_cast<float>(spacing.size());
+    const PatchObstacles obstacles(local.pts, local.faces, 2.f * meanSpacing);
+    assembly.setObstacleTest([&obstacles](const Triangle& t) { return obstacles.cuts(t); });
     if (!closeOnly && patchPoints.size() >= 4) {
         std::vector<Eigen::Vector3f> pts, normals;
         for (std::uint32_t v : patchPoints) {

@@ -105,6 +105,11 @@ bool intersect(const std::array<std::uint32_t, 3>& ta, const std::array<V, 3>& p
 
 }  // namespace
 
+bool facesIntersect(const std::array<std::uint32_t, 3>& a, const std::array<V, 3>& pa,
+                    const std::array<std::uint32_t, 3>& b, const std::array<V, 3>& pb) {
+    return intersect(a, pa, b, pb);
+}
+
 SelfIntersections findSelfIntersections(const IndexedMesh& mesh, std::span<const std::uint32_t> faces) {
     SelfIntersections out;
     const std::size_t nf = mesh.triangles.size();

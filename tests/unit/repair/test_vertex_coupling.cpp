@@ -179,15 +179,13 @@ TEST(HoleDetection, ABorderVertexWhoseSumCollidesIsStillFound) {
     EXPECT_NE(std::find(holes[0].loop.begin(), holes[0].loop.end(), 0u), holes[0].loop.end());
 }
 
-// Known failure, kept as the case for the next attempt (issue 4, "no self-intersections"): a
-// thin face poking into a round hole from its border (14 degrees at its tip, 4 units long),
-// about which the patch must turn through nearly a full circle. The patch overlaps itself
-// near the tip (23 pairs in one plane, 3 units of area too much, a face turned over): the
-// same kind of corner as Fig. 12's scraper without fairing, whose pairs come from the
-// triangulation, not from smoothing (they are there with smoothing off too). Wrapping the tip with
-// new points first (sectors of 120 degrees) took the scraper's pairs to 0 but gave 31 here:
-// not kept.
-TEST(FillHoles, DISABLED_ASpikeIntoTheHoleIsFilledWithoutOverlaps) {
+// Issue 4, "no self-intersections": a thin face poking into a round hole from its border (14
+// degrees at its tip, 4 units long), about which the patch must turn through nearly a full
+// circle. The rings of the new points do not see the spike: two points on either side of it
+// were each other's neighbours, their triangle lay over it, and the minimum-area closing of
+// the gap left round the tip folded a face onto it (23 pairs in one plane, 3 units of area too
+// much, a face turned over). The faces about the hole are obstacles now (patch_obstacles.h).
+TEST(FillHoles, ASpikeIntoTheHoleIsFilledWithoutOverlaps) {
     IndexedMesh m = grid(30, [](float x, float y) {
         const float dx = x - 15, dy = y - 15;
         return dx * dx + dy * dy < 64;
