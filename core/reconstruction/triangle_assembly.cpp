@@ -114,7 +114,7 @@ bool TriangleAssembly::fits(const Triangle& t, bool checkSectors) const {
         if (nt.dot(fa) * nt.dot(fb) * fa.dot(fb) < 0.f) return false;
     }
     return sectorFree(t[0], t[1], t[2]) && sectorFree(t[1], t[2], t[0]) && sectorFree(t[2], t[0], t[1]) &&
-           !(obstacle_ && obstacle_(t));
+           !(obstacle_ && obstacle_(t, true));
 }
 
 void TriangleAssembly::insert(const Triangle& t) {
@@ -213,7 +213,7 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
             const bool earlier = touched[t[0]] || touched[t[1]] || touched[t[2]];
             // The obstacles (setObstacleTest) are the one test that a triangle away from
             // every earlier face can fail.
-            if (earlier ? fits(t) : !(obstacle_ && obstacle_(t))) {
+            if (earlier ? fits(t) : !(obstacle_ && obstacle_(t, true))) {
                 insert(t);
                 ++counts_.byThree;
             } else {
@@ -644,7 +644,7 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
         const bool upsideDown = guardTurnedOver_ && n.dot(cornerNormal_[i]) < 0.f && n.dot(cornerNormal_[j]) < 0.f &&
                                 n.dot(cornerNormal_[k]) < 0.f;
         // A face that cuts an obstacle is as wrong as a fold.
-        const bool cuts = checkObstacles && obstacle_({loop[i], loop[j], loop[k]});
+        const bool cuts = checkObstacles && obstacle_({loop[i], loop[j], loop[k]}, false);
         if (fold || cuts) a += foldPenalty;  // only when nothing else closes the loop
         if (upsideDown) a += unit;   // likewise, and before a fold
         return a;

@@ -46,8 +46,10 @@ public:
     // not taken, and closeSmallLoops takes a patch with such a face only where no other
     // closes the gap (up to kObstacleLoopEdges edges; longer gaps are closed by area and
     // folds alone: the test would run for every one of the m^3 / 6 triangles). Not used by
-    // the reconstruction.
-    void setObstacleTest(std::function<bool(const Triangle&)> cuts) { obstacle_ = std::move(cuts); }
+    // the reconstruction. The test's second argument says whether the sectors about t's
+    // vertices were compared already (proposals; not in the closing), so that faces sharing
+    // a vertex with t need no test.
+    void setObstacleTest(std::function<bool(const Triangle&, bool)> cuts) { obstacle_ = std::move(cuts); }
     static constexpr std::size_t kObstacleLoopEdges = 40;
 
     // Sets the normal about which a vertex's sectors are measured in the coming pass.
@@ -120,7 +122,7 @@ private:
     bool lastRound_ = true;  // closeLoop closes a loop even with faces turned over
     std::vector<std::uint32_t> overlapping_;  // faces on the edges of a patch that only fits turned over
     std::vector<std::uint32_t> blockers_;  // faces in the way of a gap's patch (closeLoop)
-    std::function<bool(const Triangle&)> obstacle_;
+    std::function<bool(const Triangle&, bool)> obstacle_;
     std::uint8_t pass_ = 0;
     VertexFans vertexFaces_;
     Counts counts_;

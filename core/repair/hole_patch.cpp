@@ -267,6 +267,7 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
     std::vector<float> spacing;
     std::vector<Eigen::Vector3f> frames = surfaceNormal;
     std::vector<std::uint8_t> inPatch(local.pts.size(), 0);
+    std::vector<std::uint8_t> flipped;  // new points whose frame faces away from the surroundings
     std::size_t longest = 0;
     for (const auto& loop : loops) {
         longest = std::max(longest, loop.size());
@@ -295,6 +296,11 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
             spacing.push_back(l);
         }
         if (c.newPoints.empty()) continue;
+        // The side of the surroundings, for the obstacles: the loop's frames are turned like
+        // the surface about it, the new points' like the loop's plane.
+        Eigen::Vector3f side = Eigen::Vector3f::Zero();
+        for (std::uint32_t v : loop) side += frames[v];
+        const bool turned = side.dot(plane.normal) < 0;
         // Frames of the new points: the normals of the nearest border vertices, weighted by
         // inverse squared distance.
         const KnnIndex border{std::span<const Eigen::Vector3f>(pos)};
@@ -309,6 +315,8 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
                 n += nv / (nb.squaredDistance + 1e-4f * l * l);
             }
             frames.push_back(n.squaredNorm() > 0 ? n.normalized() : plane.normal);
+            flipped.resize(frames.size(), 0);
+            flipped.back() = turned ? 1 : 0;
             maxEdge.push_back(0.f);
             inPatch.push_back(1);
             patchPoints.push_back(id);
@@ -324,8 +332,13 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
     float meanSpacing = 0.f;
     for (float s : spacing) meanSpacing += s;
     meanSpacing = spacing.empty() ? 1.f : meanSpacing / static_cast<float>(spacing.size());
-    const PatchObstacles obstacles(local.pts, local.faces, 2.f * meanSpacing);
-    assembly.setObstacleTest([&obstacles](const Triangle& t) { return obstacles.cuts(t); });
+    // The frames are unsigned for the assembly; the obstacles need the surroundings' side.
+    std::vector<Eigen::Vector3f> up = frames;
+    for (std::size_t v = 0; v < flipped.size(); ++v)
+        if (flipped[v]) up[v] = -up[v];
+    const PatchObstacles obstacles(local.pts, up, local.faces, 2.f * meanSpacing);
+    assembly.setObstacleTest(
+        [&obstacles](const Triangle& t, bool sectorsChecked) { return obstacles.cuts(t, sectorsChecked); });
     if (!closeOnly && patchPoints.size() >= 4) {
         std::vector<Eigen::Vector3f> pts, normals;
         for (std::uint32_t v : patchPoints) {

@@ -23,25 +23,45 @@ namespace lithoscan {
 
 class PatchObstacles {
 public:
-    // `faces` over `points` (both must outlive this); `cell`: the grid's cell size, about
-    // twice the border's mean edge length.
-    PatchObstacles(std::span<const Eigen::Vector3f> points, std::span<const Triangle> faces, float cell);
+    // `faces` over `points` (all three must outlive this); `up`: per point, a normal turned
+    // like the surface's side of the faces (or zero), which tells a triangle's side;
+    // `cell`: the grid's cell size, about twice the border's mean edge length.
+    PatchObstacles(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> up,
+                   std::span<const Triangle> faces, float cell);
 
     // Whether triangle t (over the same points) cuts one of the faces, other than in the
     // vertices or the edge it shares with it (a face on a shared edge folded onto the
-    // obstacle counts as cutting it).
-    bool cuts(const Triangle& t) const;
+    // obstacle counts as cutting it), or lies over one along the surface (patch_obstacles.cpp).
+    // `sectorsChecked`: the caller has compared the sectors about t's vertices already, so
+    // faces that share a vertex with t are not tested.
+    bool cuts(const Triangle& t, bool sectorsChecked = false) const;
 
 private:
     std::uint64_t key(int x, int y, int z) const;
 
-    std::span<const Eigen::Vector3f> points_;
+    std::span<const Eigen::Vector3f> points_, up_;
     std::span<const Triangle> faces_;
     float inv_ = 1.f;
     Eigen::Vector3f lo_, hi_;  // the faces' box
-    // Cells (hashed key, sorted) and the faces in each: keys_[i] holds face_[start_[i] .. start_[i+1]).
-    std::vector<std::uint64_t> keys_;
+    std::vector<Eigen::Vector3f> boxLo_, boxHi_;  // each face's
+    // A face's plane: whether a triangle's shadow in it lies clear of the face (a separating
+    // line among the six edges' normals, with a margin: a shadow that nearly touches is
+    // tested exactly).
+    struct Frame {
+        Eigen::Vector3f origin, u, v;
+        Eigen::Vector2f corner[3];
+        Eigen::Vector2f flat(const Eigen::Vector3f& p) const { return {(p - origin).dot(u), (p - origin).dot(v)}; }
+        bool apart(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) const;
+    };
+    std::vector<Frame> frame_;
+
+    std::size_t slot(std::uint64_t key) const;
+    static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+    // Cell c holds face_[start_[c] .. start_[c+1]); slotKey_ / slotCell_: the cells' keys in
+    // an open-addressing table.
     std::vector<std::uint32_t> start_, face_;
+    std::vector<std::uint64_t> slotKey_;
+    std::vector<std::uint32_t> slotCell_;
 };
 
 }  // namespace lithoscan
