@@ -12,7 +12,6 @@
 #include "mesh/vertex_parts.h"
 #include "repair/hole_band.h"
 #include "repair/hole_detection.h"
-#include "repair/spike_guard.h"
 #include "repair/vertex_coupling.h"
 
 namespace lithoscan {
@@ -152,7 +151,7 @@ HoleFillingReport fillHoles(IndexedMesh& mesh, const HoleFillingOptions& options
     tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t i) {
         if (progress.cancelled()) return;
         const std::size_t h = order[i];
-        patches[h] = fillHoleGuarded(mesh, around, holes[chosen[h]], patchOptions);
+        patches[h] = fillHole(mesh, around, holes[chosen[h]], patchOptions);
         progress.report(0.05 + 0.9 * static_cast<double>(++done) / static_cast<double>(order.size()), "filling holes");
     });
     progress.throwIfCancelled();

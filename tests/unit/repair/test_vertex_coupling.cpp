@@ -12,7 +12,6 @@
 #include "repair/fill_holes.h"
 #include "repair/hole_detection.h"
 #include "repair/self_intersection.h"
-#include "repair/spike_guard.h"
 
 using namespace lithoscan;
 
@@ -211,30 +210,6 @@ TEST(FillHoles, ASpikeIntoTheHoleIsFilledWithoutOverlaps) {
         const Eigen::Vector3f n = (m.vertices.position(t[1]) - m.vertices.position(t[0]))
                                       .cross(m.vertices.position(t[2]) - m.vertices.position(t[0]));
         EXPECT_GT(n.z(), 0.f);
-    }
-}
-
-TEST(FillHoles, TheSpikeGuardFindsTheSpike) {
-    // spike_guard.h: a round hole has no spike, the hole with a thin face poking in (14 degrees
-    // at its tip) has one. On a plane the couple curves are the paper's segments, so the
-    // guarded fill gives the same patch.
-    auto disc = [](float x, float y) {
-        const float dx = x - 15, dy = y - 15;
-        return dx * dx + dy * dy < 64;
-    };
-    IndexedMesh round = grid(30, disc), spiked = grid(30, disc);
-    const auto id = [](int x, int y) { return static_cast<std::uint32_t>(y * 31 + x); };
-    const auto apex = static_cast<std::uint32_t>(spiked.vertices.size());
-    spiked.vertices.addPoint(Eigen::Vector3f(19.f, 15.5f, 0.f));
-    spiked.triangles.push_back({id(23, 15), id(23, 16), apex});
-    for (IndexedMesh* m : {&round, &spiked}) {
-        const VertexFaces around = vertexFaces(*m);
-        const std::vector<Hole> holes = findHoles(*m);
-        const auto inner = std::min_element(holes.begin(), holes.end(),
-                                            [](const Hole& a, const Hole& b) { return a.edges() < b.edges(); });
-        ASSERT_NE(inner, holes.end());
-        EXPECT_EQ(holeHasSpike(*m, *inner), m == &spiked);
-        EXPECT_EQ(fillHoleGuarded(*m, around, *inner, {}).faces, fillHole(*m, around, *inner).faces);
     }
 }
 
