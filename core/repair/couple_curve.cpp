@@ -1,5 +1,6 @@
 #include "repair/couple_curve.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -33,6 +34,16 @@ CoupleCurve::CoupleCurve(const Eigen::Vector3f& a, const Eigen::Vector3f& na, co
     }
     // The segment in both tangent planes: the curve is the segment, exactly.
     straight_ = std::abs(offA) < 1e-5f && std::abs(offB) < 1e-5f;
+    // Tangents of the chord's length make the curve sag where the surface turns much between
+    // the ends: midway it lies R sin^2(phi) / 2 inside a circular arc (phi half the turn
+    // between the end tangents; 0.13 mm for a 90-degree turn of a 3 mm round, the pot
+    // fragment's break under Fig. 9's largest holes). Lengthened by 1 / cos^2(phi / 2), the
+    // tangents are those of the cubic that meets the arc midway (4 R tan(phi / 2), the usual
+    // Bezier circle: within 3e-4 R of a quarter circle); for a small turn they are the chord.
+    const float cosTurn = std::clamp(ta_.dot(tb_) / (length * length), -1.f, 1.f);
+    const float cosHalfPhi2 = 0.5f * (1.f + std::sqrt(0.5f * (1.f + cosTurn)));  // cos^2(phi/2), phi = turn / 2
+    ta_ /= cosHalfPhi2;
+    tb_ /= cosHalfPhi2;
 }
 
 void smoothLoopNormals(std::span<const Eigen::Vector3f> normals, const Eigen::Vector3f& mean,

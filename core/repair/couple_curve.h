@@ -4,12 +4,14 @@
 // curved surface as the cap's sagitta (on the bench's pot fragment, p95 0.39 mm and max
 // 0.93 mm, more than two spacings). Beyond the paper: the k - 1 points divide a cubic Hermite
 // curve between a_i and a_j whose tangent at each end is the segment turned into the
-// surface's tangent plane there (the border's normal), with the segment's length as the
-// tangent's magnitude. On a sphere of radius R this curve stays within about L^4 / (128 R^3)
-// of the great circle through the ends, where the segment's middle is L^2 / (8 R) below it (L
-// the segment's length; R = 10 mm, L = 6 mm: 0.011 mm against 0.46 mm), so the candidates
-// follow the surface as the border's tangent planes say it runs; on a plane the tangents are the segment
-// and the curve is the paper's segment. Where the normals are not to be trusted (an end on a
+// surface's tangent plane there (the border's normal), as long as the tangents of the cubic
+// Bezier circle: the segment's length over cos^2(phi / 2), 2 phi the turn between the two
+// tangents (the segment's length for a small turn). On a sphere the curve then stays on the
+// great circle through the ends to within 3e-4 R for a quarter turn, where the segment's middle
+// lies L^2 / (8 R) below it (L the segment's length), so the candidates follow the surface as
+// the border's tangent planes say it runs; on a plane the tangents are the segment and the
+// curve is the paper's segment. (With the segment's length as the magnitude, the curve sagged
+// R sin^2(phi) / 2 midway: 0.13 mm on a 3 mm round turning 90 degrees, Fig. 9's pot.) Where the normals are not to be trusted (an end on a
 // sharp crease, whose fan mixes two faces; a new point without faces; a segment that leaves
 // the tangent plane steeply) the paper's straight segment is kept.
 #pragma once

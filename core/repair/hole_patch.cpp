@@ -457,7 +457,7 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     // One adjacency for both (the faces do not change any more).
     const Adjacency adj = adjacency(local.pts.size(), local.faces);
     laplacianSmooth(local.pts, local.faces, adj, free, o.smoothingIterations);
-    if (o.fair) fairBiLaplacian(local.pts, local.faces, adj, free);
+    if (o.fair) fairBiLaplacian(local.pts, local.faces, adj, free, o.fairScreening);
 
     // New points that no face took are dropped (they would be isolated vertices).
     std::vector<std::uint8_t> used(local.pts.size(), 0);

@@ -42,6 +42,11 @@ struct HolePatchOptions {
     double maxOpenGrowth = 3.0;
     int smoothingIterations = 3;     // Laplacian steps on the new points, border fixed (paper)
     bool fair = false;               // bi-Laplacian fairing against the surroundings (beyond the paper)
+    // The fairing's pull back towards the smoothed patch (smoothing.h): it fairs away what
+    // departs from the couple curves' surface over less than about 20 spacings and keeps the
+    // longer shape the curves follow (a pot's rounded break, which the bi-Laplacian alone
+    // flattens: Fig. 9 0.198 -> 0.142 mm, one spacing 0.146).
+    double fairScreening = 0.01;
     bool keepCreases = true;         // carry a sharp edge across the hole (hole_crease.h)
 };
 

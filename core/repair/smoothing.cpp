@@ -71,12 +71,12 @@ void laplacianSmooth(std::vector<Eigen::Vector3f>& points, std::span<const Trian
 }
 
 bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces,
-                     std::span<const std::uint8_t> free) {
-    return fairBiLaplacian(points, faces, adjacency(points.size(), faces), free);
+                     std::span<const std::uint8_t> free, double screen) {
+    return fairBiLaplacian(points, faces, adjacency(points.size(), faces), free, screen);
 }
 
 bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces, const Adjacency& nb,
-                     std::span<const std::uint8_t> free) {
+                     std::span<const std::uint8_t> free, double screen) {
     const std::size_t n = points.size();
     std::vector<int> unknown(n, -1);
     int nu = 0;
@@ -122,8 +122,13 @@ bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Trian
             if (unknown[j] < 0) b -= w * points[j].cast<double>();
             else if (unknown[j] <= unknown[i]) row.emplace_back(unknown[j], w);
         }
+        // The screening term's share: screen * (x_i - x0_i) on the left, x0 the points as given.
+        b += screen * points[i].cast<double>();
         rhs.row(unknown[i]) = b.transpose();
         std::sort(row.begin(), row.end());
+        if (screen > 0)
+            for (auto& [j, w] : row)
+                if (j == unknown[i]) w += screen;
         for (const auto& [j, w] : row) inner.push_back(j), value.push_back(w);
         outer[static_cast<std::size_t>(unknown[i]) + 1] = static_cast<int>(inner.size());
     }

@@ -42,9 +42,15 @@ void laplacianSmooth(std::vector<Eigen::Vector3f>& points, std::span<const Trian
 // the other vertices fixed. Every free vertex needs its neighbours' neighbourhoods complete
 // in `faces` (for hole filling: the faces at the border vertices). Returns false and changes
 // nothing when the system cannot be solved (a free part that touches no fixed vertex).
+// `screen` > 0 solves (L^2 + screen I) x = screen x0 instead (x0 the points as given, the
+// minimum of x^T L^2 x + screen |x - x0|^2): a low-pass filter of x0 rather than its
+// replacement. A departure from x0 of wavelength w hops is damped when (2 pi / w)^4 exceeds
+// `screen`: 0.01 fairs what is shorter than about 20 hops and keeps what is longer. Hole
+// filling uses it to keep the shape the couple curves gave a large patch on a strongly curved
+// surface (couple_curve.h), which the bi-Laplacian alone flattens.
 bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces,
-                     std::span<const std::uint8_t> free);
+                     std::span<const std::uint8_t> free, double screen = 0.0);
 bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces, const Adjacency& adjacency,
-                     std::span<const std::uint8_t> free);
+                     std::span<const std::uint8_t> free, double screen = 0.0);
 
 }  // namespace lithoscan

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "mesh/mesh_stats.h"
+#include "repair/couple_curve.h"
 #include "repair/fill_holes.h"
 #include "repair/hole_detection.h"
 #include "repair/self_intersection.h"
@@ -101,6 +102,19 @@ TEST(VertexCoupling, CandidatesFollowTheBordersTangentPlanes) {
     const auto onPlane = couplePoints(disc, {}, up).newPoints, paper = couplePoints(disc).newPoints;
     ASSERT_EQ(onPlane.size(), paper.size());
     for (std::size_t i = 0; i < paper.size(); ++i) EXPECT_LT((onPlane[i] - paper[i]).norm(), 1e-4f);
+}
+
+TEST(VertexCoupling, ACoupleCurveAcrossAQuarterTurnStaysOnTheArc) {
+    // The pot fragment's rounded break under Fig. 9's largest holes: the surface turns by 90
+    // degrees between a couple's ends (radius 3). Tangents of the chord's length sagged 0.043 R
+    // midway (0.13 mm here); the tangents of the Bezier circle keep the curve within 3e-4 R.
+    const float R = 3.f, half = std::numbers::pi_v<float> / 4;
+    const Eigen::Vector3f a(-R * std::sin(half), 0.f, R * std::cos(half)), b(R * std::sin(half), 0.f, R * std::cos(half));
+    const CoupleCurve curve(a, a.normalized(), b, b.normalized(), Eigen::Vector3f::UnitZ());
+    ASSERT_FALSE(curve.straight());
+    float worst = 0.f;
+    for (int i = 0; i <= 20; ++i) worst = std::max(worst, std::abs(curve.at(static_cast<float>(i) / 20.f).norm() - R));
+    EXPECT_LT(worst, 5e-4f * R);
 }
 
 TEST(VertexCoupling, NoPointsOutsideANonConvexContour) {
