@@ -9,10 +9,10 @@
 #include <numbers>
 
 #include "mesh/mesh_stats.h"
+#include "repair/couple_curve.h"
 #include "repair/fill_holes.h"
 #include "repair/hole_detection.h"
 #include "repair/self_intersection.h"
-#include "repair/spike_guard.h"
 
 using namespace lithoscan;
 
@@ -104,6 +104,19 @@ TEST(VertexCoupling, CandidatesFollowTheBordersTangentPlanes) {
     for (std::size_t i = 0; i < paper.size(); ++i) EXPECT_LT((onPlane[i] - paper[i]).norm(), 1e-4f);
 }
 
+TEST(VertexCoupling, ACoupleCurveAcrossAQuarterTurnStaysOnTheArc) {
+    // The pot fragment's rounded break under Fig. 9's largest holes: the surface turns by 90
+    // degrees between a couple's ends (radius 3). Tangents of the chord's length sagged 0.043 R
+    // midway (0.13 mm here); the tangents of the Bezier circle keep the curve within 3e-4 R.
+    const float R = 3.f, half = std::numbers::pi_v<float> / 4;
+    const Eigen::Vector3f a(-R * std::sin(half), 0.f, R * std::cos(half)), b(R * std::sin(half), 0.f, R * std::cos(half));
+    const CoupleCurve curve(a, a.normalized(), b, b.normalized(), Eigen::Vector3f::UnitZ());
+    ASSERT_FALSE(curve.straight());
+    float worst = 0.f;
+    for (int i = 0; i <= 20; ++i) worst = std::max(worst, std::abs(curve.at(static_cast<float>(i) / 20.f).norm() - R));
+    EXPECT_LT(worst, 5e-4f * R);
+}
+
 TEST(VertexCoupling, NoPointsOutsideANonConvexContour) {
     // A C: the outer arc, then back along the inner arc; its mouth opens towards -x.
     std::vector<Eigen::Vector3f> loop;
@@ -179,15 +192,13 @@ TEST(HoleDetection, ABorderVertexWhoseSumCollidesIsStillFound) {
     EXPECT_NE(std::find(holes[0].loop.begin(), holes[0].loop.end(), 0u), holes[0].loop.end());
 }
 
-// Known failure, kept as the case for the next attempt (issue 4, "no self-intersections"): a
-// thin face poking into a round hole from its border (14 degrees at its tip, 4 units long),
-// about which the patch must turn through nearly a full circle. The patch overlaps itself
-// near the tip (23 pairs in one plane, 3 units of area too much, a face turned over): the
-// same kind of corner as Fig. 12's scraper without fairing, whose pairs come from the
-// triangulation, not from smoothing (they are there with smoothing off too). Wrapping the tip with
-// new points first (sectors of 120 degrees) took the scraper's pairs to 0 but gave 31 here:
-// not kept.
-TEST(FillHoles, DISABLED_ASpikeIntoTheHoleIsFilledWithoutOverlaps) {
+// Issue 4, "no self-intersections": a thin face poking into a round hole from its border (14
+// degrees at its tip, 4 units long), about which the patch must turn through nearly a full
+// circle. The rings of the new points do not see the spike: two points on either side of it
+// were each other's neighbours, their triangle lay over it, and the minimum-area closing of
+// the gap left round the tip folded a face onto it (23 pairs in one plane, 3 units of area too
+// much, a face turned over). The faces about the hole are obstacles now (patch_obstacles.h).
+TEST(FillHoles, ASpikeIntoTheHoleIsFilledWithoutOverlaps) {
     IndexedMesh m = grid(30, [](float x, float y) {
         const float dx = x - 15, dy = y - 15;
         return dx * dx + dy * dy < 64;
@@ -213,30 +224,6 @@ TEST(FillHoles, DISABLED_ASpikeIntoTheHoleIsFilledWithoutOverlaps) {
         const Eigen::Vector3f n = (m.vertices.position(t[1]) - m.vertices.position(t[0]))
                                       .cross(m.vertices.position(t[2]) - m.vertices.position(t[0]));
         EXPECT_GT(n.z(), 0.f);
-    }
-}
-
-TEST(FillHoles, TheSpikeGuardFindsTheSpike) {
-    // spike_guard.h: a round hole has no spike, the hole with a thin face poking in (14 degrees
-    // at its tip) has one. On a plane the couple curves are the paper's segments, so the
-    // guarded fill gives the same patch.
-    auto disc = [](float x, float y) {
-        const float dx = x - 15, dy = y - 15;
-        return dx * dx + dy * dy < 64;
-    };
-    IndexedMesh round = grid(30, disc), spiked = grid(30, disc);
-    const auto id = [](int x, int y) { return static_cast<std::uint32_t>(y * 31 + x); };
-    const auto apex = static_cast<std::uint32_t>(spiked.vertices.size());
-    spiked.vertices.addPoint(Eigen::Vector3f(19.f, 15.5f, 0.f));
-    spiked.triangles.push_back({id(23, 15), id(23, 16), apex});
-    for (IndexedMesh* m : {&round, &spiked}) {
-        const VertexFaces around = vertexFaces(*m);
-        const std::vector<Hole> holes = findHoles(*m);
-        const auto inner = std::min_element(holes.begin(), holes.end(),
-                                            [](const Hole& a, const Hole& b) { return a.edges() < b.edges(); });
-        ASSERT_NE(inner, holes.end());
-        EXPECT_EQ(holeHasSpike(*m, *inner), m == &spiked);
-        EXPECT_EQ(fillHoleGuarded(*m, around, *inner, {}).faces, fillHole(*m, around, *inner).faces);
     }
 }
 
