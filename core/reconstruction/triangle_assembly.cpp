@@ -13,6 +13,7 @@
 
 #include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
+#include <tbb/concurrent_vector.h>
 #include <tbb/parallel_for.h>
 
 namespace lithoscan {
@@ -481,7 +482,31 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
         oriented.borderHalfEdges = borderHalfEdgesAround(around);
     }
     if (guardTurnedOver_) counts_.facesTurned = turnOverUpsideDownFaces(seam);
+    dropFlaps();
     return closed;
+}
+
+void TriangleAssembly::dropFlaps() {
+    // A face with no face across any of its edges, beside a large surface, is a flap: it meets
+    // the surface at its corners only (a bow tie there), left by the islands' cut or by faces
+    // removed around it since, and its border is a loop of three edges that no patch can close
+    // (the patch would lie on it, back to back: hole filling's "holes" of the board's knives).
+    if (faces_.size() < 2400) return;
+    tbb::concurrent_vector<std::uint32_t> found;
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(faces_.size()), 8192),
+                      [&](const auto& r) {
+                          for (std::uint32_t f = r.begin(); f != r.end(); ++f) {
+                              const Triangle& t = faces_[f];
+                              if (faceWith(t[1], t[0]) < 0 && faceWith(t[2], t[1]) < 0 && faceWith(t[0], t[2]) < 0)
+                                  found.push_back(f);
+                          }
+                      });
+    if (found.empty()) return;
+    std::vector<std::uint32_t> flaps(found.begin(), found.end());
+    std::sort(flaps.begin(), flaps.end());
+    removeFaces(flaps);
+    counts_.foldedFacesRemoved -= flaps.size();  // counted on their own
+    counts_.flapsRemoved += flaps.size();
 }
 
 void TriangleAssembly::keepEveryVertexInTheSurface(std::vector<std::uint32_t>& faces) const {

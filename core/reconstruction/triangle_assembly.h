@@ -83,6 +83,7 @@ public:
         std::size_t loopsClosed = 0, loopsTooLong = 0, loopsNotSimple = 0, loopsNotFitting = 0;
         std::size_t facesTurned = 0;  // patch faces turned the right way up by an edge flip
         std::size_t cornersDropped = 0;  // corners taken out where no flip turned a patch face
+        std::size_t flapsRemoved = 0;    // faces meeting the surface at their corners only
     };
     const Counts& counts() const noexcept { return counts_; }
 
@@ -106,6 +107,7 @@ private:
     Eigen::Vector3f cornerNormal(std::uint32_t v, std::uint32_t except) const;  // of v's faces but one
     bool upsideDown(const Triangle& t, std::uint32_t self) const;  // t points away from all three corners
     std::size_t turnOverUpsideDownFaces(std::span<const std::uint8_t> seam);
+    void dropFlaps();  // faces with no face across any edge, beside a large surface
     bool dropCornerOf(std::uint32_t face, std::vector<std::uint32_t>& dead);
     bool replaceRegion(const std::vector<std::uint32_t>& faces, std::vector<std::uint32_t>& dead);
     void keepEveryVertexInTheSurface(std::vector<std::uint32_t>& faces) const;

@@ -5,11 +5,12 @@
 // per-stage times, the total, the peak resident memory and their ratios to the anchors of
 // issue 6: 600 s and 4 GB on the 2-core machine. Never pass/fail.
 //
-//   bench_board_pipeline [--artifacts N] [--points P] [--seed S] [--save-slow DIR]
+//   bench_board_pipeline [--artifacts N] [--points P] [--seed S] [--save-slow DIR] [--save-open DIR]
 //
 // The five slowest artifacts are listed with their stage times; --save-slow writes their
 // merged clouds (artifact frame, head ids) into DIR, to be run again through reconstruct and
-// fill-holes on their own.
+// fill-holes on their own; --save-open likewise those whose mesh kept holes open after filling
+// (up to 20, as open-GROUP.ply).
 #include <sys/resource.h>
 
 #include <chrono>
@@ -56,15 +57,16 @@ int main(int argc, char** argv) {
     int artifacts = 300;
     double points = 150000;
     std::uint64_t seed = 1;
-    std::string saveSlow;
+    std::string saveSlow, saveOpen;
     for (int i = 1; i < argc; i += 2) {
         const bool hasValue = i + 1 < argc;
         if (hasValue && !std::strcmp(argv[i], "--artifacts")) artifacts = std::atoi(argv[i + 1]);
         else if (hasValue && !std::strcmp(argv[i], "--points")) points = std::atof(argv[i + 1]);
         else if (hasValue && !std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
         else if (hasValue && !std::strcmp(argv[i], "--save-slow")) saveSlow = argv[i + 1];
+        else if (hasValue && !std::strcmp(argv[i], "--save-open")) saveOpen = argv[i + 1];
         else {
-            std::fprintf(stderr, "usage: bench_board_pipeline [--artifacts N (300)] [--points P (150000)] [--seed S (1)] [--save-slow DIR]\n");
+            std::fprintf(stderr, "usage: bench_board_pipeline [--artifacts N (300)] [--points P (150000)] [--seed S (1)] [--save-slow DIR] [--save-open DIR]\n");
             return std::strcmp(argv[i], "--help") == 0 ? 0 : 2;
         }
     }
@@ -118,6 +120,7 @@ int main(int argc, char** argv) {
     std::size_t merged = 0, triangles = 0;
     constexpr std::size_t kSlowest = 5;
     std::vector<std::pair<double, PointCloud>> slowest;  // the slowest artifacts' merged clouds, slowest first
+    std::size_t savedOpen = 0;
     const proc::PipelineReport rep = proc::processGroups(board, groups, {}, [&](proc::ArtifactOutput& a) {
         merged += a.record.merge.pointsAfter;
         triangles += a.record.triangles;
@@ -125,6 +128,13 @@ int main(int argc, char** argv) {
         if (a.record.seconds.total() > 10.0)
             std::printf("  ... artifact %d took %.1f s (reconstruct %.1f, fill holes %.1f)\n", a.record.group, sec,
                         a.record.seconds.reconstruct, a.record.seconds.fillHoles);
+        if (!saveOpen.empty() && a.record.holesFound > a.record.holesFilled && savedOpen < 20) {
+            const std::string path = saveOpen + "/open-" + std::to_string(a.record.group) + ".ply";
+            writePointCloud(path, a.merged);
+            std::printf("    wrote %s (%zu of %zu holes open)\n", path.c_str(), a.record.holesFound - a.record.holesFilled,
+                        a.record.holesFound);
+            ++savedOpen;
+        }
         if (!saveSlow.empty() && (slowest.size() < kSlowest || sec > slowest.back().first)) {
             a.merged.dropNormals();
             slowest.emplace_back(sec, std::move(a.merged));
