@@ -10,7 +10,7 @@
 // The five slowest artifacts are listed with their stage times; --save-slow writes their
 // merged clouds (artifact frame, head ids) into DIR, to be run again through reconstruct and
 // fill-holes on their own; --save-open likewise those whose mesh kept holes open after filling
-// (up to 20, as open-GROUP.ply).
+// (up to 20, as open-GROUP.ply, in the board frame: the CLI then makes the pipeline's mesh).
 #include <sys/resource.h>
 
 #include <chrono>
@@ -28,6 +28,7 @@
 #include "io/mesh_io.h"
 #include "processing/grouping.h"
 #include "processing/pipeline.h"
+#include "processing/registration.h"
 #include "synthetic/board_scene.h"
 #include "synthetic/head_sampler.h"
 
@@ -129,8 +130,12 @@ int main(int argc, char** argv) {
             std::printf("  ... artifact %d took %.1f s (reconstruct %.1f, fill holes %.1f)\n", a.record.group, sec,
                         a.record.seconds.reconstruct, a.record.seconds.fillHoles);
         if (!saveOpen.empty() && a.record.holesFound > a.record.holesFilled && savedOpen < 20) {
+            // In the board frame, as the pipeline reconstructs it (the heads' directions orient
+            // the normals there): `lithoscan-cli reconstruct` then gives the pipeline's mesh.
             const std::string path = saveOpen + "/open-" + std::to_string(a.record.group) + ".ply";
-            writePointCloud(path, a.merged);
+            PointCloud inBoard = a.merged.clone();
+            proc::toBoardFrame(inBoard, a.record.frame);
+            writePointCloud(path, inBoard);
             std::printf("    wrote %s (%zu of %zu holes open)\n", path.c_str(), a.record.holesFound - a.record.holesFilled,
                         a.record.holesFound);
             ++savedOpen;
