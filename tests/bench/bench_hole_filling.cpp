@@ -14,7 +14,8 @@
 // fillHoles from its start (the faces about the borders, the boundary loops, the patches, their
 // append to the mesh); CGAL's is extract_boundary_cycles and one triangulate_refine_and_fair_hole
 // per cycle, on a Surface_mesh built before the clock starts (its halfedge structure is CGAL's
-// input format, as the indexed mesh is ours). Every measurement is repeated (--repeat, each in
+// input format, as the indexed mesh is ours). Both meshes are built in the child the same way,
+// a vertex and a face at a time, so both have the spare room that appending leaves. Every measurement is repeated (--repeat, each in
 // its own child, the three methods interleaved) and the best time is shown: the machine is
 // shared, and the best is the one least disturbed. Both run under the executables' memory
 // policy (base/allocator.h).
@@ -158,7 +159,20 @@ void measureResult(const IndexedMesh& truth, const IndexedMesh& result, Figures&
 ChildResult<Figures> runOurs(const Prepared& p, bool fair, std::chrono::seconds timeout) {
     return runFiguresInChild<Figures>(
         [&](StepMeter& meter) {
-            IndexedMesh m = p.cut.clone();
+            // Built as CGAL's Surface_mesh is (cgalFillHoles): a vertex and a face at a time, so
+            // that both sides' arrays have the spare room that growing by appending leaves (a
+            // clone's are exact, and the append then copies the whole mesh into fresh memory:
+            // in a forked child, copy-on-write faults: about 8 ms of the 23 on Fig. 10).
+            IndexedMesh m;
+            const bool normals = p.cut.vertices.hasNormals();
+            for (std::size_t i = 0; i < p.cut.vertices.size(); ++i) {
+                if (normals) m.vertices.addPoint(p.cut.vertices.position(i), p.cut.vertices.normal(i));
+                else m.vertices.addPoint(p.cut.vertices.position(i));
+            }
+            for (std::size_t f = 0; f < p.cut.triangles.size(); ++f) {
+                m.triangles.push_back(p.cut.triangles[f]);
+                if (p.cut.hasFaceLabels()) m.faceLabels.push_back(p.cut.faceLabels[f]);
+            }
             HoleFillingOptions o;
             o.fair = fair;
             meter.start();
