@@ -24,16 +24,6 @@ constexpr std::size_t kSmallestCloud = 512;
 // Cells an axis at most: keys are 64-bit (three axes of 21 bits).
 constexpr double kMostCellsPerAxis = double(1 << 20);
 
-// |q - p|^2 summed as nanoflann's L2 metric sums it, so that the floats are the tree's.
-inline float squaredDistance(const Eigen::Vector3f& q, const Eigen::Vector3f& p) {
-    float r = 0.f;
-    for (int i = 0; i < 3; ++i) {
-        const float d = q[i] - p[i];
-        r += d * d;
-    }
-    return r;
-}
-
 // The distance to the k-th nearest other point within a run of neighbouring indices: in a
 // spatial order an upper bound of the true one, and close to it.
 float kthDistanceInRun(std::span<const Eigen::Vector3f> pts, std::size_t i, std::size_t k) {
@@ -42,7 +32,7 @@ float kthDistanceInRun(std::span<const Eigen::Vector3f> pts, std::size_t i, std:
     std::vector<float> d2;
     d2.reserve(hi - lo);
     for (std::size_t j = lo; j < hi; ++j)
-        if (j != i) d2.push_back(squaredDistance(pts[i], pts[j]));
+        if (j != i) d2.push_back(squaredDistanceAsSearched(pts[i], pts[j]));
     if (d2.size() < k) return 0.f;
     std::nth_element(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(k - 1), d2.end());
     return std::sqrt(d2[k - 1]);
@@ -222,7 +212,7 @@ std::vector<std::uint32_t> gridAllNeighbors(std::span<const Eigen::Vector3f> pts
                     for (int r = 0; r < 9; ++r) {
                         const std::uint32_t b = spanBegin[r], e = spanEnd[r];
                         float* out = d2.data() + m;
-                        // (dx^2 + dy^2) + dz^2: nanoflann's sum, and so its floats.
+                        // (dx^2 + dy^2) + dz^2: squaredDistanceAsSearched over three arrays, the tree's floats.
                         for (std::uint32_t j = b; j != e; ++j) {
                             const float dx = q.x() - g.x[j], dy = q.y() - g.y[j], dz = q.z() - g.z[j];
                             out[j - b] = dx * dx + dy * dy + dz * dz;

@@ -219,17 +219,6 @@ std::pair<KnnIndex, NeighborTable> indexWithNeighbors(std::span<const Eigen::Vec
 }
 
 namespace {
-// |q - p|^2 summed as nanoflann's L2 metric sums it (x, y, z in turn from the query), so that a
-// distance that a table left out and is measured again is the same float.
-float squaredDistanceAsSearched(const Eigen::Vector3f& q, const Eigen::Vector3f& p) {
-    float r = 0.f;
-    for (int i = 0; i < 3; ++i) {
-        const float d = q[i] - p[i];
-        r += d * d;
-    }
-    return r;
-}
-
 // The `count` nearest of `pts` to q by measuring every one, nearest first (ties by index, as a
 // k-d tree would give them in no particular order: any is right).
 void nearestByScan(std::span<const Eigen::Vector3f> pts, const Eigen::Vector3f& q, std::size_t count,

@@ -96,6 +96,17 @@ std::pair<KnnIndex, NeighborTable> indexWithNeighbors(std::span<const Eigen::Vec
 NeighborTable subsetNeighbors(const KnnIndex& index, const NeighborTable& all, std::span<const std::uint32_t> subset,
                               std::size_t k, const Progress& progress = {});
 
+// |q - p|^2 summed as nanoflann's L2 metric sums it (x, y, z in turn from the query): a
+// distance measured again, or found otherwise than by the tree, is then the tree's float.
+inline float squaredDistanceAsSearched(const Eigen::Vector3f& q, const Eigen::Vector3f& p) noexcept {
+    float r = 0.f;
+    for (int i = 0; i < 3; ++i) {
+        const float d = q[i] - p[i];
+        r += d * d;
+    }
+    return r;
+}
+
 // Mean distance from each point to its nearest other point: the cloud's sample spacing, the
 // unit of the paper's merging rule and slice thickness.
 double meanSpacing(const NeighborTable& table);

@@ -20,6 +20,10 @@ namespace lithoscan {
 namespace {
 
 constexpr float kTwoPi = 2.f * std::numbers::pi_v<float>;
+// Islands (tinyComponents) are fewer faces than this; they, and flaps (dropFlaps), are cut only
+// beside a surface of at least kLargeSurfaceFaces.
+constexpr std::size_t kIslandFaces = 24;
+constexpr std::size_t kLargeSurfaceFaces = 100 * kIslandFaces;
 
 Triangle sorted(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     if (a > b) std::swap(a, b);
@@ -296,14 +300,13 @@ std::vector<std::uint32_t> TriangleAssembly::tinyComponents(const std::vector<st
     // orientation's flood), so an island is made of parts. Only parts smaller than an island
     // can be in one: they are joined to every part that shares a vertex with them, and those
     // sets are measured (a set that holds a larger part is no island whatever else it holds).
-    constexpr std::size_t kIslandFaces = 24;
     std::vector<std::uint32_t> size(parts, 0);
     for (std::uint32_t p : part) ++size[p];
     const std::size_t largest = size.empty() ? 0 : *std::max_element(size.begin(), size.end());
     std::vector<std::uint32_t> out;
     // Islands are cut only beside a large surface; whether the largest set of parts is large
     // enough needs all of them joined, which a surface whose every part is small has to pay for.
-    if (largest < 100 * kIslandFaces) return tinyComponentsByVertices(kIslandFaces);
+    if (largest < kLargeSurfaceFaces) return tinyComponentsByVertices(kIslandFaces);
     std::vector<std::uint32_t> parent(parts);
     std::iota(parent.begin(), parent.end(), 0u);
     auto find = [&](std::uint32_t a) {
@@ -491,7 +494,7 @@ void TriangleAssembly::dropFlaps() {
     // the surface at its corners only (a bow tie there), left by the islands' cut or by faces
     // removed around it since, and its border is a loop of three edges that no patch can close
     // (the patch would lie on it, back to back: hole filling's "holes" of the board's knives).
-    if (faces_.size() < 2400) return;
+    if (faces_.size() < kLargeSurfaceFaces) return;
     tbb::concurrent_vector<std::uint32_t> found;
     tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(faces_.size()), 8192),
                       [&](const auto& r) {
