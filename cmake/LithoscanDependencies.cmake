@@ -36,3 +36,6 @@ pkg_check_modules(LIBSERIALPORT IMPORTED_TARGET libserialport)
 if(NOT LIBSERIALPORT_FOUND)
   message(FATAL_ERROR "Lithoscan needs libserialport: run scripts/install-deps.sh (Debian package libserialport-dev)")
 endif()
+
+# Qt Core and Qt SQL for core/catalogue (the only part of core that uses Qt: DESIGN.md section 2).
+lithoscan_require(Qt6 qt6-base-dev 6.4 COMPONENTS Core Sql)

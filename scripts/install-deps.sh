@@ -14,8 +14,12 @@ packages=(
   # desktop application
   qt6-base-dev qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools libqt6opengl6-dev
   libqt6sql6-sqlite libqt6sql6-psql libvtk9-dev libgl1-mesa-dri
+  # the catalogue: glTF writing; a PostgreSQL server that the tests start and stop themselves
+  libtinygltf-dev postgresql-15
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth
+  # an independent reader of the exported meshes (OBJ, STL, OFF, PLY, glTF) for the tests
+  libassimp-dev
 )
 if [[ "${1:-}" == "--compare" ]]; then
   packages+=(libpcl-dev libcgal-dev)

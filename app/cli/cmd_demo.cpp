@@ -129,6 +129,12 @@ void runDemo(const DemoArgs& a) {
     SessionProcessing job;
     job.session = session;
     job.out = fs::path(a.out) / "artifacts";
+    // A fresh catalogue for each run, so that its rows are this board's.
+    const fs::path catalogue = fs::path(a.out) / "demo.lithocat";
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(catalogue.string() + suffix, ec);
+    job.catalogue = catalogue.string();
+    job.inventoryPattern = "DEMO-{n:03}";
+    job.collection = "demo";
     std::size_t flagged = 0;
     job.onGroups = [&](const proc::GroupingResult& g) {
         std::cout << "grouping: " << g.groups.size() << " artifacts found (" << scene.artifacts.size() << " laid on the board), "
@@ -164,7 +170,8 @@ void runDemo(const DemoArgs& a) {
               << " tools scanned, grouped, merged, reconstructed and filled in " << fixed(seconds, 1) << " s"
               << (flagged ? " (" + std::to_string(flagged) + " groups flagged for the curator)" : "") << ".\n"
               << "Per artifact: cloud, mesh and record in " << job.out.string() << "; the sessions, calibration.json and"
-              << " scene.json (the ground truth) in " << a.out << "\n";
+              << " scene.json (the ground truth) in " << a.out << "\n"
+              << "The catalogue: " << catalogue.string() << " (lithoscan-cli catalogue list " << catalogue.string() << ")\n";
     if (result.report.failed) throw ExitCode{3};
 }
 

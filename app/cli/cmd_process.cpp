@@ -15,7 +15,7 @@ namespace lithoscan::cli {
 
 void addProcessCommand(CLI::App& root) {
     struct Options {
-        std::string session, out;
+        std::string session, out, catalogue, inventoryPattern = "{session}-{n:03}", collection;
         int threads = 0;
         bool json = false, noFill = false;
         proc::GroupingOptions grouping;
@@ -29,6 +29,11 @@ void addProcessCommand(CLI::App& root) {
         ->check(CLI::Range(0.05, 50.0))->capture_default_str();
     cmd->add_option("--min-points", opt->grouping.minPoints, "Smaller groups are stray points")->capture_default_str();
     cmd->add_flag("--no-fill-holes", opt->noFill, "Leave the meshes' holes open");
+    cmd->add_option("--catalogue", opt->catalogue, "Also store each artifact in this catalogue (.lithocat, made if new, or postgresql://...)");
+    cmd->add_option("--inventory-pattern", opt->inventoryPattern, "Inventory numbers in the catalogue: {n} or {n:04} is the group, "
+                                                                  "{session} the session folder's name")
+        ->capture_default_str();
+    cmd->add_option("--collection", opt->collection, "The catalogue collection the artifacts go into");
     cmd->add_flag("--json", opt->json, "Print the grouping and every artifact's record as JSON");
     cmd->callback([opt] {
         const auto limit = limitThreads(opt->threads);
@@ -37,6 +42,9 @@ void addProcessCommand(CLI::App& root) {
         job.out = opt->out;
         job.grouping = opt->grouping;
         job.pipeline.fillHoles = !opt->noFill;
+        job.catalogue = opt->catalogue;
+        job.inventoryPattern = opt->inventoryPattern;
+        job.collection = opt->collection;
         if (!opt->json) {
             job.onPoints = [&](const proc::SessionInfo& info, const PointCloud& board, bool stored) {
                 std::cout << "session " << opt->session << ": " << info.profiles << " profiles, " << board.size() << " points ("

@@ -22,5 +22,6 @@ void addPortsCommand(CLI::App& root);
 void addScanCommand(CLI::App& root);
 void addCalibrateCommand(CLI::App& root);
 void addProcessCommand(CLI::App& root);
+void addCatalogueCommand(CLI::App& root);
 
 }  // namespace lithoscan::cli

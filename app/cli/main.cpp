@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     cli::addScanCommand(app);
     cli::addCalibrateCommand(app);
     cli::addProcessCommand(app);
+    cli::addCatalogueCommand(app);
 
     // `help` and `help COMMAND` print the same text as --help.
     std::vector<std::string> helpTopic;

@@ -2,9 +2,13 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 
+#include <sys/stat.h>
+
 #include "base/error.h"
+#include "catalogue/catalogue_transfer.h"
 #include "io/mesh_io.h"
 
 namespace lithoscan::cli {
@@ -95,6 +99,49 @@ void writeArtifact(const std::filesystem::path& out, proc::ArtifactOutput& a) {
     }
     a.record.seconds.sink = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     writeJson(out / (s + ".json"), artifactJson(a.record));
+}
+
+void storeInCatalogue(const CatalogueTarget& t, const proc::ArtifactOutput& a) {
+    const proc::ArtifactRecord& r = a.record;
+    const json record = artifactJson(r);
+    cat::ProcessedArtifact p;
+    std::string pattern = t.inventoryPattern;
+    if (const auto at = pattern.find("{session}"); at != std::string::npos)
+        pattern.replace(at, 9, std::filesystem::absolute(t.session).lexically_normal().filename().string());
+    p.meta.inventory = cat::formatInventory(pattern, r.group);
+    p.meta.collection = t.collection;
+    p.mesh = &a.mesh;
+    p.cloud = &a.merged;
+    cat::Provenance& prov = p.provenance;
+    prov.sessionFolder = std::filesystem::absolute(t.session).lexically_normal().string();
+    // The scan's time: when the session's plan was written (session.json).
+    struct stat st {};
+    if (::stat((t.session / "session.json").c_str(), &st) == 0) {
+        char buf[32];
+        std::tm tm{};
+        std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", ::gmtime_r(&st.st_mtime, &tm));
+        prov.sessionDate = buf;
+    }
+    prov.device = t.device;
+    prov.firmware = t.firmware;
+    prov.calibrationJson = t.calibrationJson;
+    prov.placementJson = json{{"group", r.group},
+                              {"board_position_mm", record["board_position_mm"]},
+                              {"board_bounds_mm", record["board_bounds_mm"]},
+                              {"board_from_artifact", record["board_from_artifact"]},
+                              {"flags", r.flags}}.dump();
+    const auto& ro = t.pipeline.reconstruction;
+    prov.stages = {
+        {"grouping", json{{"link_distance_mm", t.grouping.linkDistance}, {"min_points", t.grouping.minPoints}}.dump(),
+         json{{"group", r.group}, {"flags", r.flags}}.dump(), ""},
+        {"registration", "{}", json{{"board_from_artifact", record["board_from_artifact"]}, {"extent_mm", record["extent_mm"]}}.dump(), ""},
+        {"merging", "{}", record["points"].dump(), ""},
+        {"reconstruction", json{{"k", ro.k}, {"mu", ro.mu}}.dump(), json{{"triangles", r.triangles}, {"layers", r.layersUsed}}.dump(), ""},
+        {"hole_filling", json{{"enabled", t.pipeline.fillHoles}}.dump(), record["holes"].dump(), ""},
+        {"timing", "{}", record["seconds"].dump(), ""},
+    };
+    cat::Catalogue catalogue = cat::Catalogue::open(t.location);
+    cat::storeProcessedArtifact(catalogue, p);
 }
 
 }  // namespace lithoscan::cli

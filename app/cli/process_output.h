@@ -18,4 +18,16 @@ nlohmann::json artifactJson(const proc::ArtifactRecord& r);
 nlohmann::json groupingJson(const proc::GroupingResult& g);
 nlohmann::json stageSecondsJson(const proc::StageSeconds& s);
 
+// Stores one artifact of the pipeline in the catalogue at `catalogue` (one transaction: the
+// artifact if new, a mesh version, its merged cloud, its provenance). The connection is opened
+// here, on the calling thread, as Qt SQL requires.
+struct CatalogueTarget {
+    std::string location, inventoryPattern, collection;
+    proc::GroupingOptions grouping;
+    proc::PipelineOptions pipeline;
+    std::filesystem::path session;
+    std::string device, firmware, calibrationJson;
+};
+void storeInCatalogue(const CatalogueTarget& target, const proc::ArtifactOutput& a);
+
 }  // namespace lithoscan::cli

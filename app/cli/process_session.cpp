@@ -2,9 +2,13 @@
 
 #include <chrono>
 #include <fstream>
+#include <iterator>
+#include <optional>
 
 #include "base/error.h"
+#include "catalogue/catalogue.h"
 #include "cli/process_output.h"
+#include "processing/head_calibration.h"
 
 namespace lithoscan::cli {
 
@@ -36,9 +40,30 @@ SessionProcessingResult processSession(const SessionProcessing& job) {
     writeJsonFile(job.out / "groups.json", groupingJson(groups));
     if (job.onGroups) job.onGroups(groups);
 
+    std::optional<CatalogueTarget> target;
+    if (!job.catalogue.empty()) {
+        // Made now if it is a new file, so that a wrong location fails before hours of work.
+        if (!cat::Catalogue::isServerLocation(job.catalogue) && !fs::exists(job.catalogue)) cat::Catalogue::create(job.catalogue);
+        else cat::Catalogue::open(job.catalogue);
+        target.emplace();
+        target->location = job.catalogue;
+        target->inventoryPattern = job.inventoryPattern;
+        target->collection = job.collection;
+        target->grouping = job.grouping;
+        target->pipeline = job.pipeline;
+        target->session = job.session;
+        target->device = info.hello.deviceId;
+        target->firmware = info.hello.firmware;
+        if (stored) {
+            std::ifstream in(job.session / proc::kCalibrationFile);
+            target->calibrationJson.assign(std::istreambuf_iterator<char>(in), {});
+        }
+    }
+
     SessionProcessingResult result;
     result.report = proc::processGroups(board, groups, job.pipeline, [&](proc::ArtifactOutput& a) {
         writeArtifact(job.out, a);
+        if (target && a.record.ok) storeInCatalogue(*target, a);
         if (job.onArtifact) job.onArtifact(a);
     });
     const auto& rep = result.report;

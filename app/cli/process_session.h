@@ -21,6 +21,9 @@ struct SessionProcessing {
     std::filesystem::path session, out;
     proc::GroupingOptions grouping;
     proc::PipelineOptions pipeline;
+    // When set, each artifact is also stored in this catalogue (made if it is a new file) under
+    // the inventory number formatInventory(inventoryPattern, group id) gives, in `collection`.
+    std::string catalogue, inventoryPattern = "{session}-{n:03}", collection;
 
     // Each is called once, in this order, from the calling thread; onArtifact in group order
     // after the artifact's files are written.

@@ -8,6 +8,7 @@ add_library(lithoscan_io
   ply_header.cpp
   ply_reader.cpp
   ply_writer.cpp
+  ply_comments.cpp
   xyz_io.cpp
   off_io.cpp
   obj_io.cpp

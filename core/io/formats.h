@@ -1,6 +1,7 @@
-// The per-format readers and writers behind mesh_io.h (internal to core/io). Readers return an
-// IndexedMesh (a point format gives vertices only); writers take a MeshView so that writing a
-// point cloud does not copy it into a mesh first.
+// The per-format readers and writers behind mesh_io.h (internal to core/io, and to the
+// catalogue's exporters, which need per-face colours). Readers return an IndexedMesh (a point
+// format gives vertices only); writers take a MeshView so that writing a point cloud does not
+// copy it into a mesh first.
 #pragma once
 
 #include <cstdint>
@@ -15,6 +16,7 @@ struct MeshView {
     const PointCloud& vertices;
     std::span<const Triangle> triangles;        // empty for a point cloud
     std::span<const std::int32_t> faceLabels;   // empty, or one per triangle
+    std::span<const Rgb> faceColors = {};       // empty, or one per triangle (PLY face red green blue)
 };
 
 // Checks what the writers rely on: channel sizes, triangle indices, label count, precision.

@@ -28,6 +28,15 @@ void validateForWrite(const MeshView& mesh, const WriteOptions& options) {
         throw InvalidArgument("cannot write: " + std::to_string(mesh.faceLabels.size()) + " face labels for " +
                               std::to_string(mesh.triangles.size()) + " triangles");
     }
+    if (!mesh.faceColors.empty() && mesh.faceColors.size() != mesh.triangles.size()) {
+        throw InvalidArgument("cannot write: " + std::to_string(mesh.faceColors.size()) + " face colours for " +
+                              std::to_string(mesh.triangles.size()) + " triangles");
+    }
+    for (std::size_t k = 0; k < options.comments.size(); ++k) {
+        if (options.comments[k].find_first_of("\r\n") != std::string::npos) {
+            throw InvalidArgument("cannot write: comment " + std::to_string(k) + " contains a line break");
+        }
+    }
     for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
         for (std::uint32_t i : mesh.triangles[f]) {
             if (i >= n) {

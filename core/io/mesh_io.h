@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "geometry/point_cloud.h"
 #include "mesh/indexed_mesh.h"
@@ -43,6 +45,10 @@ struct WriteOptions {
     // fsync the file before it replaces the target (and the folder after), so that a crash or
     // power loss leaves the old file or the complete new one. Off only for scratch files.
     bool syncToDisk = true;
+    // Lines of free text about the file, each without line breaks: PLY writes them as `comment`
+    // lines after its own; binary STL puts the first one (cut to 80 bytes) in its header
+    // instead of the default text. Other formats ignore them.
+    std::vector<std::string> comments;
 };
 
 // Points from any supported file; a mesh file yields its vertices (with their normals).

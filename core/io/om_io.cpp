@@ -7,19 +7,24 @@
 // (OMWriter.cc: those are its own "v:points", "f:normals", ...). TriMesh's label is therefore
 // named "label" and written as it is; should it ever be given such a reserved name, it would be
 // mirrored under "label" and restored from it (kLabelNameReserved below).
+#include <algorithm>
+#include <cstring>
 #include <exception>
 #include <istream>
 #include <optional>
 #include <ostream>
 #include <streambuf>
+#include <string>
 #include <string_view>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 
 #include "base/error.h"
 #include "io/atomic_file.h"
 #include "io/file_bytes.h"
 #include "io/formats.h"
+#include "io/om_bytes.h"
 #include "io/om_check.h"
 
 namespace lithoscan::io {
@@ -50,6 +55,32 @@ protected:
     pos_type seekpos(pos_type pos, std::ios_base::openmode which) override {
         return seekoff(off_type(pos), std::ios_base::beg, which);
     }
+    // OpenMesh reads value by value: a plain copy instead of the base class's loop.
+    std::streamsize xsgetn(char* s, std::streamsize n) override {
+        const std::streamsize count = std::min<std::streamsize>(n, egptr() - gptr());
+        std::memcpy(s, gptr(), static_cast<std::size_t>(count));
+        gbump(static_cast<int>(count));
+        return count;
+    }
+};
+
+// An output stream that appends to a string (OpenMesh writes value by value).
+class StringOutput : public std::streambuf {
+public:
+    explicit StringOutput(std::string& out) : out_(out) {}
+
+protected:
+    std::streamsize xsputn(const char* s, std::streamsize n) override {
+        out_.append(s, static_cast<std::size_t>(n));
+        return n;
+    }
+    int_type overflow(int_type c) override {
+        if (!traits_type::eq_int_type(c, traits_type::eof())) out_.push_back(traits_type::to_char_type(c));
+        return traits_type::not_eof(c);
+    }
+
+private:
+    std::string& out_;
 };
 
 // An output stream into an AtomicFileWriter. The stream machinery swallows exceptions from a
@@ -83,6 +114,17 @@ private:
     std::exception_ptr failure_;
 };
 
+// OpenMesh's OM writer reports "#bytes written: N" on its log stream (omlog), which would end
+// up on the user's console for every mesh stored; the reader and writer's errors go to omerr,
+// which stays on.
+void quietOpenMeshLog() {
+    static const bool once = [] {
+        ::omlog().disable();
+        return true;
+    }();
+    (void)once;
+}
+
 bool hasDeletedElements(const TriMesh& mesh) {
     for (auto v : mesh.all_vertices()) if (mesh.status(v).deleted()) return true;
     for (auto f : mesh.all_faces()) if (mesh.status(f).deleted()) return true;
@@ -94,16 +136,20 @@ bool hasDeletedElements(const TriMesh& mesh) {
 
 TriMesh readOm(const std::filesystem::path& path) {
     const FileBytes bytes = readWholeFile(path);
-    checkOmStructure(bytes.view(), path);
+    return readOmBytes(bytes.view(), path);
+}
+
+TriMesh readOmBytes(std::string_view bytes, const std::filesystem::path& path) {
+    checkOmStructure(bytes, path);
 
     TriMesh mesh;
     OpenMesh::FPropHandleT<std::int32_t> stored;
     if (kLabelNameReserved) mesh.add_property(stored, kStoredLabelName);
-    MemoryInput buffer(bytes.view());
+    MemoryInput buffer(bytes);
     std::istream in(&buffer);
     OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::FaceNormal;
     if (!OpenMesh::IO::read_mesh(mesh, in, ".om", options)) {
-        throw IoError(path, "OpenMesh could not read the OM file (see its message on the console)");
+        throw IoError(path, "OpenMesh could not read the OM data (see its message on the console)");
     }
     checkOmTopology(mesh, path);
 
@@ -116,12 +162,16 @@ TriMesh readOm(const std::filesystem::path& path) {
             mesh.remove_property(extra);
         }
     }
-    if (!options.check(OpenMesh::IO::Options::FaceNormal)) mesh.update_face_normals();
-    if (!options.check(OpenMesh::IO::Options::VertexNormal)) mesh.update_vertex_normals();
+    if (!options.check(OpenMesh::IO::Options::FaceNormal) || !options.check(OpenMesh::IO::Options::VertexNormal))
+        updateNormalsInParallel(mesh);
     return mesh;
 }
 
-void writeOm(const std::filesystem::path& path, const TriMesh& mesh, const WriteOptions& options) {
+namespace {
+
+// Writes the OM stream; false when OpenMesh refused. The caller checks its own stream.
+bool writeOmStream(std::ostream& stream, const TriMesh& mesh, const WriteOptions& options) {
+    quietOpenMeshLog();
     // A copy is written when the mesh has deleted elements (the OM writer would store them as
     // live ones) or when the label must be mirrored under a writable name or hidden.
     const bool deleted = hasDeletedElements(mesh);
@@ -142,14 +192,32 @@ void writeOm(const std::filesystem::path& path, const TriMesh& mesh, const Write
 
     OpenMesh::IO::Options flags = OpenMesh::IO::Options::Binary;
     if (options.writeNormals) flags += OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::FaceNormal;
+    const bool ok = OpenMesh::IO::write_mesh(out, stream, ".om", flags);
+    stream.flush();
+    return ok;
+}
+
+}  // namespace
+
+void writeOm(const std::filesystem::path& path, const TriMesh& mesh, const WriteOptions& options) {
     AtomicFileWriter file(path, options.syncToDisk);
     AtomicOutput buffer(file);
     std::ostream stream(&buffer);
-    const bool ok = OpenMesh::IO::write_mesh(out, stream, ".om", flags);
-    stream.flush();
+    const bool ok = writeOmStream(stream, mesh, options);
     buffer.rethrowFailure();
     if (!ok || !stream) throw IoError(path, "OpenMesh could not write the OM file");
     file.commit();
+}
+
+std::string writeOmBytes(const TriMesh& mesh, const WriteOptions& options) {
+    std::string bytes;
+    // About what OM 2.2 takes: positions and half-edge connectivity, labels, normals if asked.
+    bytes.reserve(64 + mesh.n_vertices() * (16 + (options.writeNormals ? 12 : 0)) +
+                  mesh.n_faces() * (4 + 4 + (options.writeNormals ? 12 : 0)) + mesh.n_halfedges() * 12);
+    StringOutput buffer(bytes);
+    std::ostream stream(&buffer);
+    if (!writeOmStream(stream, mesh, options) || !stream) throw Error("OpenMesh could not write the mesh in OM format");
+    return bytes;
 }
 
 }  // namespace lithoscan::io

@@ -1,7 +1,9 @@
 #include "io/ply_header.h"
 
 #include <array>
+#include <cmath>
 
+#include "io/byte_order.h"
 #include "io/text_scanner.h"
 
 namespace lithoscan::io {
@@ -166,6 +168,27 @@ PlyHeader parsePlyHeader(std::string_view file, const std::filesystem::path& pat
     header.bodyOffset = scan.offset();
     header.bodyFirstLine = scan.lineNumber() + 1;
     return header;
+}
+
+double plyLoadAsDouble(const char* p, PlyType t, bool swap) noexcept {
+    switch (t) {
+        case PlyType::Int8: return loadScalar<std::int8_t>(p, swap);
+        case PlyType::UInt8: return loadScalar<std::uint8_t>(p, swap);
+        case PlyType::Int16: return loadScalar<std::int16_t>(p, swap);
+        case PlyType::UInt16: return loadScalar<std::uint16_t>(p, swap);
+        case PlyType::Int32: return loadScalar<std::int32_t>(p, swap);
+        case PlyType::UInt32: return loadScalar<std::uint32_t>(p, swap);
+        case PlyType::Float32: return loadScalar<float>(p, swap);
+        case PlyType::Float64: return loadScalar<double>(p, swap);
+    }
+    return 0.0;
+}
+
+std::uint8_t plyColorFromValue(double v, PlyType type) noexcept {
+    if (!plyTypeIsInteger(type)) v *= 255.0;
+    if (!(v > 0.0)) return 0;
+    if (v >= 255.0) return 255;
+    return static_cast<std::uint8_t>(std::lround(v));
 }
 
 }  // namespace lithoscan::io

@@ -20,6 +20,11 @@ enum class PlyType : std::uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, F
 std::size_t plyTypeSize(PlyType t) noexcept;
 const char* plyTypeName(PlyType t) noexcept;  // the original names: char, uchar, ..., double
 bool plyTypeIsInteger(PlyType t) noexcept;
+// A binary value of type t at p (byte-swapped when swap) as a double: what the readers convert
+// from whatever type a file declares.
+double plyLoadAsDouble(const char* p, PlyType t, bool swap) noexcept;
+// A colour channel: uchar by convention; float colours (some exporters) are fractions of one.
+std::uint8_t plyColorFromValue(double v, PlyType type) noexcept;
 
 struct PlyProperty {
     std::string name;

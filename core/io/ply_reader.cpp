@@ -32,14 +32,6 @@ struct VertexSink {
     Head* heads = nullptr;
 };
 
-std::uint8_t colorFromValue(double v, PlyType type) noexcept {
-    // Colours are uchar by convention; float colours (some exporters) are fractions of one.
-    if (!plyTypeIsInteger(type)) v *= 255.0;
-    if (!(v > 0.0)) return 0;
-    if (v >= 255.0) return 255;
-    return static_cast<std::uint8_t>(std::lround(v));
-}
-
 // Labels stored as floats by some tools: rounded, and clamped so that the range check after
 // this sees an out-of-range value rather than the undefined result of llround.
 std::int64_t roundedInteger(double v) noexcept {
@@ -57,27 +49,13 @@ inline void storeVertexValue(const VertexSink& sink, Slot slot, std::size_t i, d
         case Slot::X: case Slot::Y: case Slot::Z: case Slot::NX: case Slot::NY: case Slot::NZ:
             sink.channel[static_cast<int>(slot)][i] = static_cast<float>(v);
             break;
-        case Slot::Red: sink.colors[i][0] = colorFromValue(v, type); break;
-        case Slot::Green: sink.colors[i][1] = colorFromValue(v, type); break;
-        case Slot::Blue: sink.colors[i][2] = colorFromValue(v, type); break;
+        case Slot::Red: sink.colors[i][0] = plyColorFromValue(v, type); break;
+        case Slot::Green: sink.colors[i][1] = plyColorFromValue(v, type); break;
+        case Slot::Blue: sink.colors[i][2] = plyColorFromValue(v, type); break;
         case Slot::Intensity: sink.intensity[i] = static_cast<float>(v); break;
         case Slot::Head: sink.heads[i] = headFromValue(v); break;
         default: break;
     }
-}
-
-double loadAsDouble(const char* p, PlyType t, bool swap) noexcept {
-    switch (t) {
-        case PlyType::Int8: return loadScalar<std::int8_t>(p, swap);
-        case PlyType::UInt8: return loadScalar<std::uint8_t>(p, swap);
-        case PlyType::Int16: return loadScalar<std::int16_t>(p, swap);
-        case PlyType::UInt16: return loadScalar<std::uint16_t>(p, swap);
-        case PlyType::Int32: return loadScalar<std::int32_t>(p, swap);
-        case PlyType::UInt32: return loadScalar<std::uint32_t>(p, swap);
-        case PlyType::Float32: return loadScalar<float>(p, swap);
-        case PlyType::Float64: return loadScalar<double>(p, swap);
-    }
-    return 0.0;
 }
 
 std::int64_t loadAsInteger(const char* p, PlyType t, bool swap) noexcept {
@@ -269,7 +247,7 @@ private:
         if (!e.hasLists()) return readFixedVertices(e, slots, sink, offset);
         // Lists in a vertex element are rare: walk record by record.
         return walkBinaryRecords(e, offset, [&](std::uint64_t i, std::size_t p, const char* at) {
-            if (slots[p] != Slot::Skip) storeVertexValue(sink, slots[p], i, loadAsDouble(at, e.properties[p].type, swap_), e.properties[p].type);
+            if (slots[p] != Slot::Skip) storeVertexValue(sink, slots[p], i, plyLoadAsDouble(at, e.properties[p].type, swap_), e.properties[p].type);
         });
     }
 
@@ -383,7 +361,7 @@ private:
                 if (slots[p] == Slot::Indices) checkIndex(loadAsInteger(at, type, swap_), fail, f);
                 else if (slots[p] == Slot::Label) {
                     checkLabel(plyTypeIsInteger(type) ? loadAsInteger(at, type, swap_)
-                                                      : roundedInteger(loadAsDouble(at, type, swap_)),
+                                                      : roundedInteger(plyLoadAsDouble(at, type, swap_)),
                                fail, f);
                 }
             },

@@ -1,7 +1,9 @@
 // PLY writing (format: see ply_header.h): binary little endian by default, big endian or ascii
 // on request. Vertices carry x y z as float and, when present and wanted, nx ny nz (float),
 // red green blue (uchar), intensity (float) and head (uchar, 0-3 for A-D, 255 unknown); faces
-// are "list uchar int vertex_indices" with an optional "int label".
+// are "list uchar int vertex_indices" with an optional "int label" and optional per-face
+// "uchar red green blue" (the colour of the face's label, as MeshLab and CloudCompare show
+// face colours). WriteOptions::comments become "comment" lines after Lithoscan's own.
 //
 // Binary records are assembled straight into the output buffer, a block of records at a time,
 // so writing costs one pass over the arrays and one large write() per few megabytes.
@@ -18,6 +20,7 @@ namespace {
 
 struct Channels {
     bool normals = false, colors = false, intensity = false, heads = false, faces = false, labels = false;
+    bool faceColors = false;
 };
 
 Channels channelsToWrite(const MeshView& mesh, const WriteOptions& o) {
@@ -29,6 +32,7 @@ Channels channelsToWrite(const MeshView& mesh, const WriteOptions& o) {
     c.heads = o.writeHeads && v.hasHeads();
     c.faces = !mesh.triangles.empty();
     c.labels = c.faces && o.writeLabels && !mesh.faceLabels.empty();
+    c.faceColors = c.faces && o.writeColors && !mesh.faceColors.empty();
     return c;
 }
 
@@ -36,6 +40,7 @@ std::string header(const MeshView& mesh, const Channels& c, const WriteOptions& 
     std::string h = "ply\nformat ";
     h += o.encoding == Encoding::Ascii ? "ascii" : o.endian == Endian::Little ? "binary_little_endian" : "binary_big_endian";
     h += " 1.0\ncomment written by Lithoscan\n";
+    for (const std::string& comment : o.comments) h += "comment " + comment + "\n";
     h += "element vertex " + std::to_string(mesh.vertices.size()) + "\n";
     h += "property float x\nproperty float y\nproperty float z\n";
     if (c.normals) h += "property float nx\nproperty float ny\nproperty float nz\n";
@@ -48,6 +53,7 @@ std::string header(const MeshView& mesh, const Channels& c, const WriteOptions& 
         h += mesh.vertices.size() > 0x7fffffffu ? "property list uchar uint vertex_indices\n"
                                                 : "property list uchar int vertex_indices\n";
         if (c.labels) h += "property int label\n";
+        if (c.faceColors) h += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
     }
     return h + "end_header\n";
 }
@@ -87,7 +93,7 @@ void writeBinaryBody(AtomicFileWriter& out, const MeshView& mesh, const Channels
         out.advance(n * vertexSize);
     }
     if (!c.faces) return;
-    const std::size_t faceSize = 13 + (c.labels ? 4 : 0);
+    const std::size_t faceSize = 13 + (c.labels ? 4 : 0) + (c.faceColors ? 3 : 0);
     const std::size_t facesPerBlock = AtomicFileWriter::kBufferSize / 2 / faceSize;
     const std::size_t faces = mesh.triangles.size();
     for (std::size_t first = 0; first < faces; first += facesPerBlock) {
@@ -103,6 +109,13 @@ void writeBinaryBody(AtomicFileWriter& out, const MeshView& mesh, const Channels
             if (c.labels) {
                 storeScalar(p, mesh.faceLabels[f], swap);
                 p += 4;
+            }
+            if (c.faceColors) {
+                const Rgb& rgb = mesh.faceColors[f];
+                p[0] = static_cast<char>(rgb[0]);
+                p[1] = static_cast<char>(rgb[1]);
+                p[2] = static_cast<char>(rgb[2]);
+                p += 3;
             }
         }
         out.advance(n * faceSize);
@@ -128,6 +141,10 @@ void writeAsciiBody(AtomicFileWriter& file, const MeshView& mesh, const Channels
         const Triangle& t = mesh.triangles[f];
         out.put("3 ").integer(t[0]).put(' ').integer(t[1]).put(' ').integer(t[2]);
         if (c.labels) out.put(' ').integer(mesh.faceLabels[f]);
+        if (c.faceColors) {
+            const Rgb& rgb = mesh.faceColors[f];
+            out.put(' ').integer(rgb[0]).put(' ').integer(rgb[1]).put(' ').integer(rgb[2]);
+        }
         out.put('\n');
     }
 }

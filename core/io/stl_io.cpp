@@ -5,11 +5,13 @@
 // size: a binary file is exactly 84 + 50 n bytes for the n in its header, even when the header
 // begins with "solid" as many exporters write it. Corners are merged into shared vertices when
 // bit-identical, so the result is an indexed mesh. Stored facet normals are not kept (they are
-// per face, and recomputed from the vertices on writing).
+// per face, and recomputed from the vertices on writing). A binary file's 80-byte header holds
+// the first of WriteOptions::comments when there is one (and it does not begin with "solid").
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <string_view>
 
 #include "io/atomic_file.h"
 #include "io/byte_order.h"
@@ -215,7 +217,9 @@ void writeStl(const std::filesystem::path& path, const MeshView& mesh, const Wri
     if (mesh.triangles.size() > 0xffffffffull) throw IoError(path, "more triangles than binary STL can count (2^32 - 1)");
     char header[kHeaderSize] = {};
     // The header must not begin with "solid", or readers that trust it take the file for ascii.
-    std::memcpy(header, "binary STL written by Lithoscan", 31);
+    std::string_view text = "binary STL written by Lithoscan";
+    if (!options.comments.empty() && !options.comments.front().starts_with("solid")) text = options.comments.front();
+    std::memcpy(header, text.data(), std::min<std::size_t>(text.size(), 80));
     const bool swap = needsSwap(true);
     storeScalar(header + 80, static_cast<std::uint32_t>(mesh.triangles.size()), swap);
     file.write(header, kHeaderSize);

@@ -2,11 +2,30 @@
 
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 namespace lithoscan {
 
 TriMesh::TriMesh() {
     add_property(label_, kFaceLabelProperty);
     property(label_).set_persistent(true);
+}
+
+void updateNormalsInParallel(TriMesh& mesh) {
+    const auto nf = mesh.n_faces(), nv = mesh.n_vertices();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+            const TriMesh::FaceHandle f(static_cast<int>(i));
+            mesh.set_normal(f, mesh.calc_face_normal(f));
+        }
+    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+            const TriMesh::VertexHandle v(static_cast<int>(i));
+            mesh.set_normal(v, mesh.calc_vertex_normal(v));
+        }
+    });
 }
 
 TriMesh toTriMesh(const IndexedMesh& in, TriMeshConversion* report) {

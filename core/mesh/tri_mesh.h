@@ -46,6 +46,11 @@ struct TriMeshConversion {
 // faces with a repeated index cannot exist in a half-edge mesh and are counted and dropped.
 TriMesh toTriMesh(const IndexedMesh& mesh, TriMeshConversion* report = nullptr);
 
+// Face normals, then vertex normals (the normalised sum of the faces' normals, as OpenMesh's
+// update_normals computes them, to the bit), on all cores: OpenMesh's own take 0.09 s for 300k
+// faces on one, which is half of what loading a mesh from the catalogue may cost.
+void updateNormalsInParallel(TriMesh& mesh);
+
 // Plain arrays from a TriMesh; deleted elements are skipped and indices compacted.
 IndexedMesh toIndexedMesh(const TriMesh& mesh);
 

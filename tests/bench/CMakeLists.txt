@@ -54,3 +54,10 @@ endif()
 add_executable(bench_board_pipeline bench_board_pipeline.cpp)
 target_link_libraries(bench_board_pipeline PRIVATE lithoscan_processing lithoscan_synthetic lithoscan_io TBB::tbb)
 lithoscan_warnings(bench_board_pipeline)
+
+# The catalogue (issue 14): storing, loading and listing on SQLite and on a PostgreSQL server
+# the benchmark starts with the tests' script.
+add_executable(bench_catalogue bench_catalogue.cpp bench_support_table.cpp)
+target_link_libraries(bench_catalogue PRIVATE lithoscan_catalogue lithoscan_synthetic Qt6::Sql)
+target_compile_definitions(bench_catalogue PRIVATE LITHOSCAN_PG_SCRIPT="${CMAKE_SOURCE_DIR}/tests/support/pg_test_server.sh")
+lithoscan_warnings(bench_catalogue)

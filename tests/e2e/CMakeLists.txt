@@ -19,3 +19,6 @@ lithoscan_e2e_test(test_e2e_cli SOURCES test_cli.cpp test_cli_fill_holes.cpp LIB
 lithoscan_e2e_test(test_e2e_gantry SOURCES test_gantry.cpp LIBS lithoscan_acquisition lithoscan_synthetic lithoscan_io)
 # From board to artifacts (issue 6): calibrate and process against the simulator.
 lithoscan_e2e_test(test_e2e_processing SOURCES test_processing.cpp LIBS lithoscan_acquisition lithoscan_synthetic lithoscan_io lithoscan_geometry)
+# The catalogue from the command line (issue 14), on SQLite and on the tests' PostgreSQL server.
+lithoscan_e2e_test(test_e2e_catalogue SOURCES test_catalogue_cli.cpp LIBS lithoscan_io lithoscan_synthetic Qt6::Sql)
+lithoscan_requires_postgres(test_e2e_catalogue)

@@ -127,7 +127,9 @@ TEST(ProcessingE2E, ABoardScannedAndProcessed) {
     }
     std::filesystem::copy_file(calSession / "calibration.json", session / "calibration.json");
     const auto out = dir / "artifacts";
-    const auto r = runCommand(LITHOSCAN_CLI, "process --session '" + session.string() + "' --out '" + out.string() + "' --threads 2 --json",
+    const auto catalogue = dir / "board.lithocat";
+    const auto r = runCommand(LITHOSCAN_CLI, "process --session '" + session.string() + "' --out '" + out.string() +
+                                                 "' --threads 2 --json --catalogue '" + catalogue.string() + "' --inventory-pattern 'E2E-{n:02}'",
                               dir.path());
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
     const json j = json::parse(r.out);
@@ -184,5 +186,22 @@ TEST(ProcessingE2E, ABoardScannedAndProcessed) {
         std::printf("  spacing merged %.3f mm, head A %.3f mm; %zu of %zu points with a twin\n", spacingAll, spacingKey, twins, all.size());
         EXPECT_NEAR(spacingAll / spacingKey, 1.0, 0.1);
         EXPECT_LT(twins, all.size() / 100);
+
+        // The same artifact in the catalogue (issue 14): its mesh, cloud and provenance.
+        char inventory[16];
+        std::snprintf(inventory, sizeof inventory, "E2E-%02d", g);
+        const auto shown = runCommand(LITHOSCAN_CLI, "catalogue show '" + catalogue.string() + "' " + inventory + " --json", dir.path());
+        ASSERT_EQ(shown.exitCode, 0) << shown.out << shown.err;
+        const json rec = json::parse(shown.out);
+        EXPECT_EQ(rec["mesh"]["faces"].get<std::size_t>(), mesh.triangles.size());
+        EXPECT_EQ(rec["cloud"]["points"].get<std::size_t>(), merged.size());
+        EXPECT_EQ(rec["provenance"]["device"], "LSHUB-SIM-0001");
+        EXPECT_EQ(rec["provenance"]["placement"]["group"].get<int>(), g);
+        EXPECT_EQ(rec["provenance"]["stages"].size(), 6u);
     }
+    const auto listed = runCommand(LITHOSCAN_CLI, "catalogue list '" + catalogue.string() + "' --json", dir.path());
+    ASSERT_EQ(listed.exitCode, 0) << listed.err;
+    EXPECT_EQ(json::parse(listed.out).size(), 4u);
+    const auto checked = runCommand(LITHOSCAN_CLI, "catalogue check '" + catalogue.string() + "'", dir.path());
+    EXPECT_EQ(checked.exitCode, 0) << checked.out << checked.err;
 }

@@ -290,7 +290,7 @@ TEST(GantrySimHeads, TheTruthFileGivesTheCalibrationStageItsAnswer) {
     test::ScratchDir dir;
     const SimHeads heads = makeSimHeads(7);
     const OpticsOptions o;
-    TruthInfo t{&heads, o.glassThickness, o.refractiveIndex, o.noiseSigma, o.dropout, {0, 0, 3.17, 3.17}, CalibrationSphere{300, 200, 12.5}};
+    TruthInfo t{&heads, o.glassThickness, o.refractiveIndex, o.noiseSigma, o.dropout, {0, 0, 3.17, 3.17}, CalibrationSphere{300, 200, 12.5}, {}};
     writeTruth(dir / "truth.json", t);
     std::ifstream f(dir / "truth.json");
     const auto j = nlohmann::json::parse(f);

@@ -33,7 +33,9 @@ TEST(OmIo, FaceLabelsRoundTripThroughOpenMesh) {
     // The label property stays the one TriMesh knows, with nothing left over from reading.
     OpenMesh::FPropHandleT<std::int32_t> h;
     EXPECT_TRUE(back.get_property_handle(h, TriMesh::kFaceLabelProperty));
-    if (std::string_view(TriMesh::kFaceLabelProperty) != "label") EXPECT_FALSE(back.get_property_handle(h, "label"));
+    if (std::string_view(TriMesh::kFaceLabelProperty) != "label") {
+        EXPECT_FALSE(back.get_property_handle(h, "label"));
+    }
     std::size_t faceProperties = 0;
     for (auto it = back.fprops_begin(); it != back.fprops_end(); ++it) faceProperties += (*it && (*it)->name() == "label") ? 1 : 0;
     EXPECT_EQ(faceProperties, 1u);  // one label property, not a mirror beside it

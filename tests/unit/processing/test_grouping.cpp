@@ -131,7 +131,9 @@ TEST(Grouping, FiftyArtifactsEveryOneOnceCloseOnesFlagged) {
     int touching = 0;
     double minSolidity = 1;
     for (const auto& g : r.groups) {
-        if (!inPair[static_cast<std::size_t>(g.id)]) EXPECT_FALSE(g.flags & proc::kGroupClose) << g.describeFlags();
+        if (!inPair[static_cast<std::size_t>(g.id)]) {
+            EXPECT_FALSE(g.flags & proc::kGroupClose) << g.describeFlags();
+        }
         touching += (g.flags & proc::kGroupTouching) ? 1 : 0;
         minSolidity = std::min(minSolidity, g.solidity);
     }

@@ -99,8 +99,8 @@ TEST_P(MergingTools, NoDoubleLayersSpacingOfOneHead) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllTypes, MergingTools, ::testing::ValuesIn(synth::allToolTypes().begin(), synth::allToolTypes().end()),
-                         [](const auto& info) {
-                             std::string n(synth::toolTypeName(info.param));
+                         [](const auto& param) {
+                             std::string n(synth::toolTypeName(param.param));
                              for (char& ch : n) if (ch == '-') ch = '_';
                              return n;
                          });

@@ -125,7 +125,7 @@ TEST(TriangleAssembly, FacesTurnedOverOnTheSeamAreMended) {
     // Pushed across one edge of its fan: the face on that edge turns over, and either an
     // edge flip or taking the vertex out mends it. The surface stays one closed-off disc:
     // the same border, manifold, no face pointing down.
-    for (const Eigen::Vector3f shift : {Eigen::Vector3f(0.f, -1.3f, 0.f), Eigen::Vector3f(1.4f, 0.3f, 0.f),
+    for (const Eigen::Vector3f& shift : {Eigen::Vector3f(0.f, -1.3f, 0.f), Eigen::Vector3f(1.4f, 0.3f, 0.f),
                                         Eigen::Vector3f(-1.2f, -1.25f, 0.f)}) {
         TriangleAssembly::Counts counts;
         std::size_t downBefore = 0;
