@@ -2,7 +2,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
+#include <optional>
+#include <stop_token>
 
 #include <tbb/info.h>
 #include <tbb/parallel_pipeline.h>
@@ -16,17 +19,47 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-void runStages(const PointCloud& board, const Group& g, const PipelineOptions& o, ArtifactOutput& out) {
+// The progress of one artifact: its own callback, stopped by the pipeline's token or its own.
+class ArtifactProgress {
+public:
+    ArtifactProgress(const PipelineOptions& o, const Progress& all, int group) {
+        if (o.artifactStop) {
+            own_ = o.artifactStop(group);
+            // Either token stops the stages: the artifact's source follows both.
+            if (all.stopToken().stop_possible())
+                linkAll_.emplace(all.stopToken(), [this] { source_.request_stop(); });
+            if (own_.stop_possible()) linkOwn_.emplace(own_, [this] { source_.request_stop(); });
+        }
+        const auto& callback = o.onArtifactProgress;
+        progress_ = Progress(
+            callback ? Progress::Callback([callback, group](double f, std::string_view s) { callback(group, f, s); }) : Progress::Callback(),
+            o.artifactStop ? source_.get_token() : all.stopToken());
+    }
+    const Progress& progress() const noexcept { return progress_; }
+    // True when the artifact alone was cancelled (not the whole pipeline).
+    bool cancelledAlone(const Progress& all) const noexcept { return !all.cancelled() && own_.stop_requested(); }
+
+private:
+    std::stop_source source_;
+    std::stop_token own_;
+    std::optional<std::stop_callback<std::function<void()>>> linkAll_, linkOwn_;
+    Progress progress_;
+};
+
+void runStages(const PointCloud& board, const Group& g, const PipelineOptions& o, const Progress& all, ArtifactOutput& out) {
     ArtifactRecord& r = out.record;
+    const ArtifactProgress ap(o, all, g.id);
+    const Progress& progress = ap.progress();
     const char* stage = "select";
     try {
+        progress.throwIfCancelled();
         auto t = Clock::now();
         PointCloud pts = board.select(g.points);
         r.seconds.select = since(t);
 
         stage = "merging";
         t = Clock::now();
-        PointCloud merged = mergeHeads(pts, o.merge, &r.merge);
+        PointCloud merged = mergeHeads(pts, o.merge, &r.merge, progress.sub(0.0, 0.1));
         pts = PointCloud{};
         r.seconds.merge = since(t);
 
@@ -44,7 +77,7 @@ void runStages(const PointCloud& board, const Group& g, const PipelineOptions& o
         // moved to the artifact frame afterwards, like the cloud.
         PointCloud boardFrame = merged.clone();
         toBoardFrame(boardFrame, r.frame);
-        IndexedMesh mesh = reconstruct(boardFrame, o.reconstruction, {}, &rr);
+        IndexedMesh mesh = reconstruct(boardFrame, o.reconstruction, progress.sub(0.1, o.fillHoles ? 0.8 : 1.0), &rr);
         boardFrame = PointCloud{};
         r.layersUsed = rr.layersUsed;
         r.seconds.reconstruct = since(t);
@@ -52,7 +85,7 @@ void runStages(const PointCloud& board, const Group& g, const PipelineOptions& o
         if (o.fillHoles) {
             stage = "hole filling";
             t = Clock::now();
-            const HoleFillingReport hr = fillHoles(mesh, o.holes);
+            const HoleFillingReport hr = fillHoles(mesh, o.holes, progress.sub(0.8, 1.0));
             r.holesFound = hr.holesFound;
             r.holesFilled = hr.holesFilled;
             r.seconds.fillHoles = since(t);
@@ -62,8 +95,16 @@ void runStages(const PointCloud& board, const Group& g, const PipelineOptions& o
         out.merged = std::move(merged);
         out.mesh = std::move(mesh);
         r.ok = true;
+        progress.report(1.0, "done");
     } catch (const Cancelled&) {
-        throw;
+        // Not rethrown: an exception out of a filter would cancel oneTBB's context, and the
+        // nested parallel loops of the other artifacts in flight would then return early
+        // without a word, leaving half-made data behind. The last filter drops this artifact
+        // when the whole pipeline was cancelled; cancelled alone, it is reported as failed.
+        r.ok = false;
+        r.error = "cancelled";
+        out.merged = PointCloud{};
+        out.mesh = IndexedMesh{};
     } catch (const std::exception& e) {
         r.ok = false;
         r.error = std::string(stage) + ": " + e.what();
@@ -93,14 +134,14 @@ PipelineReport processGroups(const PointCloud& board, const GroupingResult& grou
     const std::size_t threads = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
     const std::size_t tokens = o.inFlight ? o.inFlight : 2 * threads;
     std::size_t next = 0;
-    bool cancelled = false;
+    std::atomic<bool> cancelled{false};  // set by the first and the last filter, which may run at once
 
     tbb::parallel_pipeline(
         tokens,
         tbb::make_filter<void, ArtifactOutput*>(tbb::filter_mode::serial_in_order,
                                                 [&](tbb::flow_control& fc) -> ArtifactOutput* {
-                                                    if (next >= n || progress.cancelled()) {
-                                                        cancelled = next < n;
+                                                    if (next >= n || progress.cancelled() || cancelled) {
+                                                        if (next < n) cancelled = true;
                                                         fc.stop();
                                                         return nullptr;
                                                     }
@@ -116,17 +157,24 @@ PipelineReport processGroups(const PointCloud& board, const GroupingResult& grou
                 tbb::filter_mode::parallel,
                 [&](ArtifactOutput* out) {
                     std::unique_ptr<ArtifactOutput> guard(out);
-                    runStages(board, groups.groups[static_cast<std::size_t>(out->record.group)], o, *out);
+                    runStages(board, groups.groups[static_cast<std::size_t>(out->record.group)], o, progress, *out);
                     return guard.release();
                 }) &
             tbb::make_filter<ArtifactOutput*, void>(tbb::filter_mode::serial_in_order, [&](ArtifactOutput* out) {
                 std::unique_ptr<ArtifactOutput> guard(out);
+                // After a cancel nothing more reaches the sink (artifacts finished meanwhile
+                // are dropped with the rest).
+                if (progress.cancelled() || cancelled) {
+                    cancelled = true;
+                    return;
+                }
                 if (out->record.ok && sink) {
                     const auto t = Clock::now();
                     try {
                         sink(*out);
                     } catch (const Cancelled&) {
-                        throw;
+                        cancelled = true;  // the caller stops the job: nothing more starts or is sunk
+                        return;
                     } catch (const std::exception& e) {
                         out->record.ok = false;
                         out->record.error = std::string("writing: ") + e.what();
@@ -136,7 +184,8 @@ PipelineReport processGroups(const PointCloud& board, const GroupingResult& grou
                     try {
                         sink(*out);  // the sink records failures too
                     } catch (const Cancelled&) {
-                        throw;
+                        cancelled = true;
+                        return;
                     } catch (const std::exception& e) {
                         out->record.error += std::string("; writing its record failed too: ") + e.what();
                     }

@@ -8,12 +8,19 @@
 // takes the token, so memory is the board plus a few artifacts, whatever the board's size.
 // The sink sees the artifacts in group order, one at a time, so files and reports do not
 // depend on the thread count. A failure on one artifact (an Error or any std::exception of its
-// stages or of the sink) is recorded in its record and the others go on; a cancel through
-// Progress stops the pipeline at the next artifact and throws Cancelled.
+// stages or of the sink) is recorded in its record and the others go on.
+//
+// Cancelling: every stage of every artifact (merging, reconstruction, hole filling) checks the
+// stop token of `progress`, so a cancel stops the artifacts in flight within their current step
+// (well under a second) and then throws Cancelled; no artifact reaches the sink after it. One
+// artifact alone is cancelled through `artifactStop`: it is recorded as failed with the error
+// "cancelled" and the others go on.
 #pragma once
 
 #include <cstddef>
 #include <functional>
+#include <stop_token>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -34,6 +41,12 @@ struct PipelineOptions {
     bool fillHoles = true;
     HoleFillingOptions holes;
     std::size_t inFlight = 0;  // artifacts held at once; 0: twice the worker threads
+
+    // Each artifact's progress through its stages (fraction 0..1 of that artifact and the stage's
+    // name), called from the worker thread that runs it; for the GUI's queue.
+    std::function<void(int group, double fraction, std::string_view stage)> onArtifactProgress;
+    // A stop token of the artifact's own (for "cancel this one"); none when empty.
+    std::function<std::stop_token(int group)> artifactStop;
 };
 
 struct StageSeconds {

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <map>
+#include <mutex>
 #include <stop_token>
 
 #include "geometry/knn_index.h"
@@ -100,4 +102,55 @@ TEST(Pipeline, CancelStops) {
                  }, p),
                  Cancelled);
     EXPECT_LT(written, static_cast<int>(groups.groups.size()));
+}
+
+TEST(Pipeline, CancelStopsTheArtifactsInFlightMidStage) {
+    const test::SampledBoard b = smallBoard();
+    const proc::GroupingResult groups = proc::groupArtifacts(b.points);
+    std::stop_source stop;
+    std::atomic<int> written{0}, reportsAfterStop{0};
+    std::atomic<bool> firstFinished{false};
+    proc::PipelineOptions o;
+    // The stop comes while the first artifact is being reconstructed, from its own worker; had
+    // its stages not heeded it, it would go on to report its end (1.0).
+    o.onArtifactProgress = [&](int group, double fraction, std::string_view) {
+        if (stop.stop_requested()) ++reportsAfterStop;
+        if (group == 0 && fraction >= 1.0) firstFinished = true;
+        if (group == 0 && fraction > 0.2) stop.request_stop();
+    };
+    const Progress p([](double, std::string_view) {}, stop.get_token());
+    EXPECT_THROW(proc::processGroups(b.points, groups, o, [&](proc::ArtifactOutput&) { ++written; }, p), Cancelled);
+    EXPECT_TRUE(stop.stop_requested());
+    EXPECT_EQ(written.load(), 0);  // no artifact reached the sink after the cancel
+    EXPECT_FALSE(firstFinished.load());
+    std::printf("progress reports after the cancel: %d\n", reportsAfterStop.load());
+}
+
+TEST(Pipeline, OneArtifactCancelledAloneTheOthersGoOn) {
+    const test::SampledBoard b = smallBoard();
+    const proc::GroupingResult groups = proc::groupArtifacts(b.points);
+    std::stop_source three;
+    proc::PipelineOptions o;
+    o.artifactStop = [&](int group) { return group == 3 ? three.get_token() : std::stop_token(); };
+    std::mutex m;
+    std::map<int, std::vector<double>> fractions;
+    o.onArtifactProgress = [&](int group, double fraction, std::string_view) {
+        if (group == 3 && fraction > 0.15) three.request_stop();
+        std::lock_guard lock(m);
+        fractions[group].push_back(fraction);
+    };
+    std::vector<int> seen;
+    const proc::PipelineReport rep = proc::processGroups(b.points, groups, o, [&](proc::ArtifactOutput& a) { seen.push_back(a.record.group); });
+    EXPECT_EQ(rep.failed, 1u);
+    EXPECT_FALSE(rep.artifacts[3].ok);
+    EXPECT_EQ(rep.artifacts[3].error, "cancelled");
+    for (int g : {0, 1, 2, 4, 5}) EXPECT_TRUE(rep.artifacts[static_cast<std::size_t>(g)].ok) << rep.artifacts[static_cast<std::size_t>(g)].error;
+    EXPECT_EQ(seen, (std::vector<int>{0, 1, 2, 3, 4, 5}));  // the sink hears of the cancelled one too
+    // Each finished artifact reported its stages, ending at 1.
+    for (int g : {0, 1, 2, 4, 5}) {
+        const auto& f = fractions[g];
+        ASSERT_FALSE(f.empty()) << g;
+        EXPECT_DOUBLE_EQ(f.back(), 1.0) << g;
+        EXPECT_GT(f.size(), 3u) << g;
+    }
 }
