@@ -24,8 +24,8 @@
 #include "base/error.h"
 #include "cli/command.h"
 #include "cli/demo_gantry.h"
-#include "cli/process_session.h"
 #include "mesh/surface_distance.h"
+#include "pipeline/session_job.h"
 #include "processing/head_calibration.h"
 #include "synthetic/board_scene.h"
 #include "synthetic/scene_json.h"
@@ -126,7 +126,7 @@ void runDemo(const DemoArgs& a) {
     }
     fs::copy_file(calibration, session / proc::kCalibrationFile, fs::copy_options::overwrite_existing);
 
-    SessionProcessing job;
+    pipeline::SessionProcessing job;
     job.session = session;
     job.out = fs::path(a.out) / "artifacts";
     // A fresh catalogue for each run, so that its rows are this board's.
@@ -164,7 +164,7 @@ void runDemo(const DemoArgs& a) {
                   << (std::to_string(r.holesFilled) + "/" + std::to_string(r.holesFound)) << std::setw(8)
                   << fixed(cmp.p95Distance, 3) << "mm" << std::setw(7) << fixed(r.seconds.total(), 2) << "\n";
     };
-    const SessionProcessingResult result = processSession(job);
+    const pipeline::SessionProcessingResult result = pipeline::processSession(job);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << "\n" << result.report.artifacts.size() - result.report.failed << " of " << scene.artifacts.size()
               << " tools scanned, grouped, merged, reconstructed and filled in " << fixed(seconds, 1) << " s"

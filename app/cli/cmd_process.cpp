@@ -9,7 +9,7 @@
 
 #include "cli/command.h"
 #include "cli/thread_limit.h"
-#include "cli/process_session.h"
+#include "pipeline/session_job.h"
 
 namespace lithoscan::cli {
 
@@ -37,7 +37,7 @@ void addProcessCommand(CLI::App& root) {
     cmd->add_flag("--json", opt->json, "Print the grouping and every artifact's record as JSON");
     cmd->callback([opt] {
         const auto limit = limitThreads(opt->threads);
-        SessionProcessing job;
+        pipeline::SessionProcessing job;
         job.session = opt->session;
         job.out = opt->out;
         job.grouping = opt->grouping;
@@ -71,7 +71,7 @@ void addProcessCommand(CLI::App& root) {
                 }
             };
         }
-        const SessionProcessingResult result = processSession(job);
+        const pipeline::SessionProcessingResult result = pipeline::processSession(job);
         const auto& s = result.summary["seconds"];
         if (opt->json) {
             std::cout << result.summary.dump(2) << "\n";

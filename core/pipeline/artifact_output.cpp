@@ -1,4 +1,5 @@
-#include "cli/process_output.h"
+// The pipeline's per-artifact files and catalogue rows (artifact_output.h).
+#include "pipeline/artifact_output.h"
 
 #include <chrono>
 #include <cstdio>
@@ -9,9 +10,10 @@
 
 #include "base/error.h"
 #include "catalogue/catalogue_transfer.h"
+#include "io/atomic_file.h"
 #include "io/mesh_io.h"
 
-namespace lithoscan::cli {
+namespace lithoscan::pipeline {
 
 namespace {
 
@@ -28,9 +30,9 @@ json box(const Aabb& b) {
 }
 
 void writeJson(const std::filesystem::path& p, const json& j) {
-    std::ofstream f(p);
-    f << j.dump(2) << "\n";
-    if (!f) throw IoError(p, "cannot write");
+    io::AtomicFileWriter f(p);
+    f.write(j.dump(2) + "\n");
+    f.commit();
 }
 
 }  // namespace
@@ -144,4 +146,4 @@ void storeInCatalogue(const CatalogueTarget& t, const proc::ArtifactOutput& a) {
     cat::storeProcessedArtifact(catalogue, p);
 }
 
-}  // namespace lithoscan::cli
+}  // namespace lithoscan::pipeline

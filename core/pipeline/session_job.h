@@ -1,9 +1,10 @@
-// One scan session through the whole-board pipeline (issue 6; seed paper section III): the
-// session's profiles to board points (its stored calibration, else the hub's factory one),
+// One scan session through the whole-board pipeline (issues 6 and 15; seed paper section III):
+// the session's profiles to board points (its stored calibration, else the hub's factory one),
 // grouping on the glass board, then per artifact merging, registration, reconstruction and hole
 // filling in worker threads, each artifact written into the output folder as it comes
-// (process_output.h), with groups.json and summary.json. Shared by `process` and `demo`, which
-// differ only in what they print.
+// (artifact_output.h) and, when asked, stored in a catalogue, with groups.json and summary.json.
+// The one job that `lithoscan-cli process`, `lithoscan-cli demo`, the desktop application and
+// the tests start; they differ only in what they show.
 #pragma once
 
 #include <filesystem>
@@ -11,11 +12,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/progress.h"
 #include "processing/board_points.h"
 #include "processing/grouping.h"
 #include "processing/pipeline.h"
 
-namespace lithoscan::cli {
+namespace lithoscan::pipeline {
 
 struct SessionProcessing {
     std::filesystem::path session, out;
@@ -31,6 +33,9 @@ struct SessionProcessing {
     std::function<void(const proc::GroupingResult&)> onGroups;
     std::function<void(const proc::ArtifactOutput&)> onArtifact;
 };
+// Progress and cancel of the whole job go through `progress` (its stop token reaches every
+// artifact's stages: pipeline.h); one artifact's own progress and cancel through
+// job.pipeline.onArtifactProgress and job.pipeline.artifactStop.
 
 struct SessionProcessingResult {
     proc::PipelineReport report;
@@ -38,6 +43,7 @@ struct SessionProcessingResult {
 };
 
 // Throws IoError when the output folder cannot be made or the session cannot be read.
-SessionProcessingResult processSession(const SessionProcessing& job);
+// Throws Cancelled after a cancel; the artifacts stored or written before it stay.
+SessionProcessingResult processSession(const SessionProcessing& job, const Progress& progress = {});
 
-}  // namespace lithoscan::cli
+}  // namespace lithoscan::pipeline

@@ -1,5 +1,5 @@
-// Writing the whole-board pipeline's results (issue 6): per artifact its merged cloud, its mesh
-// and a JSON record; groups.json and summary.json for the board. Shared by `process` and `demo`.
+// Writing the whole-board pipeline's results (issues 6 and 14): per artifact its merged cloud,
+// its mesh and a JSON record (through core/io's atomic writer), and its place in a catalogue.
 #pragma once
 
 #include <filesystem>
@@ -9,7 +9,7 @@
 #include "processing/grouping.h"
 #include "processing/pipeline.h"
 
-namespace lithoscan::cli {
+namespace lithoscan::pipeline {
 
 // artifact-NNN.ply (points, artifact frame, with head ids), artifact-NNN-mesh.ply and
 // artifact-NNN.json in `out`.
@@ -30,4 +30,4 @@ struct CatalogueTarget {
 };
 void storeInCatalogue(const CatalogueTarget& target, const proc::ArtifactOutput& a);
 
-}  // namespace lithoscan::cli
+}  // namespace lithoscan::pipeline

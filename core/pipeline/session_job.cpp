@@ -1,4 +1,5 @@
-#include "cli/process_session.h"
+// The whole-session job (session_job.h).
+#include "pipeline/session_job.h"
 
 #include <chrono>
 #include <fstream>
@@ -6,11 +7,12 @@
 #include <optional>
 
 #include "base/error.h"
+#include "io/atomic_file.h"
 #include "catalogue/catalogue.h"
-#include "cli/process_output.h"
+#include "pipeline/artifact_output.h"
 #include "processing/head_calibration.h"
 
-namespace lithoscan::cli {
+namespace lithoscan::pipeline {
 
 namespace {
 double since(std::chrono::steady_clock::time_point t) {
@@ -18,13 +20,13 @@ double since(std::chrono::steady_clock::time_point t) {
 }
 
 void writeJsonFile(const std::filesystem::path& p, const nlohmann::json& j) {
-    std::ofstream f(p);
-    f << j.dump(2) << "\n";
-    if (!f) throw IoError(p, "cannot write");
+    io::AtomicFileWriter f(p);
+    f.write(j.dump(2) + "\n");
+    f.commit();
 }
 }  // namespace
 
-SessionProcessingResult processSession(const SessionProcessing& job) {
+SessionProcessingResult processSession(const SessionProcessing& job, const Progress& progress) {
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::create_directories(job.out, ec);
@@ -32,11 +34,15 @@ SessionProcessingResult processSession(const SessionProcessing& job) {
     const auto t0 = std::chrono::steady_clock::now();
     proc::SessionInfo info;
     bool stored = false;
+    progress.report(0.0, "reading the session");
     const PointCloud board = proc::sessionBoardPoints(job.session, {}, &info, &stored);
+    progress.throwIfCancelled();
     const double tPoints = since(t0);
     if (job.onPoints) job.onPoints(info, board, stored);
 
+    progress.report(0.05, "grouping");
     const proc::GroupingResult groups = proc::groupArtifacts(board, job.grouping);
+    progress.throwIfCancelled();
     writeJsonFile(job.out / "groups.json", groupingJson(groups));
     if (job.onGroups) job.onGroups(groups);
 
@@ -65,7 +71,7 @@ SessionProcessingResult processSession(const SessionProcessing& job) {
         writeArtifact(job.out, a);
         if (target && a.record.ok) storeInCatalogue(*target, a);
         if (job.onArtifact) job.onArtifact(a);
-    });
+    }, progress.sub(0.1, 1.0));
     const auto& rep = result.report;
     result.summary = {{"session", job.session.string()},
                       {"calibration", stored ? "calibration.json" : "factory"},
@@ -87,4 +93,4 @@ SessionProcessingResult processSession(const SessionProcessing& job) {
     return result;
 }
 
-}  // namespace lithoscan::cli
+}  // namespace lithoscan::pipeline
