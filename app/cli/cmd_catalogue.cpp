@@ -60,7 +60,7 @@ std::string fixed(double v, int digits) {
 }
 
 void printRow(const cat::ArtifactRow& r) {
-    std::cout << std::left << std::setw(16) << r.meta.inventory << std::setw(10) << r.meta.collection << std::setw(18)
+    std::cout << std::left << std::setw(16) << r.meta.inventory << std::setw(12) << r.meta.collection.substr(0, 11) << std::setw(18)
               << r.meta.site.substr(0, 17) << std::setw(12) << r.meta.material.substr(0, 11) << std::setw(12)
               << r.meta.typology.substr(0, 11) << std::right;
     if (r.currentMesh) {
@@ -198,7 +198,7 @@ void addList(CLI::App& parent) {
             std::cout << cat::artifactsJson(rows);
             return;
         }
-        std::cout << std::left << std::setw(16) << "inventory" << std::setw(10) << "collection" << std::setw(18) << "site" << std::setw(12)
+        std::cout << std::left << std::setw(16) << "inventory" << std::setw(12) << "collection" << std::setw(18) << "site" << std::setw(12)
                   << "material" << std::setw(12) << "class" << std::right << std::setw(9) << "mesh" << "\n";
         for (const auto& r : rows) printRow(r);
         std::cout << rows.size() << " artifacts\n";

@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cstring>
 #include <exception>
+#include <iostream>
 #include <istream>
+#include <mutex>
 #include <optional>
 #include <ostream>
 #include <streambuf>
@@ -18,7 +20,6 @@
 #include <string_view>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/System/omstream.hh>
 
 #include "base/error.h"
 #include "io/atomic_file.h"
@@ -114,16 +115,28 @@ private:
     std::exception_ptr failure_;
 };
 
-// OpenMesh's OM writer reports "#bytes written: N" on its log stream (omlog), which would end
-// up on the user's console for every mesh stored; the reader and writer's errors go to omerr,
-// which stays on.
-void quietOpenMeshLog() {
-    static const bool once = [] {
-        ::omlog().disable();
-        return true;
-    }();
-    (void)once;
-}
+// OpenMesh's OM writer prints "#bytes written: N" straight to std::clog (OMWriter.cc) for every
+// mesh, which would fill the user's console as the catalogue stores meshes. While it writes,
+// std::clog has no buffer (its writes do nothing); writes are serialized so that the buffer
+// comes back whatever the threads. Lithoscan itself never writes to std::clog.
+class QuietClog {
+public:
+    QuietClog() : lock_(mutex()), saved_(std::clog.rdbuf(nullptr)) {}
+    ~QuietClog() {
+        std::clog.rdbuf(saved_);
+        std::clog.clear();
+    }
+    QuietClog(const QuietClog&) = delete;
+    QuietClog& operator=(const QuietClog&) = delete;
+
+private:
+    static std::mutex& mutex() {
+        static std::mutex m;
+        return m;
+    }
+    std::lock_guard<std::mutex> lock_;
+    std::streambuf* saved_;
+};
 
 bool hasDeletedElements(const TriMesh& mesh) {
     for (auto v : mesh.all_vertices()) if (mesh.status(v).deleted()) return true;
@@ -171,7 +184,6 @@ namespace {
 
 // Writes the OM stream; false when OpenMesh refused. The caller checks its own stream.
 bool writeOmStream(std::ostream& stream, const TriMesh& mesh, const WriteOptions& options) {
-    quietOpenMeshLog();
     // A copy is written when the mesh has deleted elements (the OM writer would store them as
     // live ones) or when the label must be mirrored under a writable name or hidden.
     const bool deleted = hasDeletedElements(mesh);
@@ -192,7 +204,11 @@ bool writeOmStream(std::ostream& stream, const TriMesh& mesh, const WriteOptions
 
     OpenMesh::IO::Options flags = OpenMesh::IO::Options::Binary;
     if (options.writeNormals) flags += OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::FaceNormal;
-    const bool ok = OpenMesh::IO::write_mesh(out, stream, ".om", flags);
+    bool ok = false;
+    {
+        const QuietClog quiet;
+        ok = OpenMesh::IO::write_mesh(out, stream, ".om", flags);
+    }
     stream.flush();
     return ok;
 }

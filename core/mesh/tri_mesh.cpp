@@ -1,11 +1,45 @@
 #include "mesh/tri_mesh.h"
 
+#include <mutex>
 #include <vector>
 
+#include <OpenMesh/Core/System/omstream.hh>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 namespace lithoscan {
+namespace {
+
+// OpenMesh reports every face that add_face refuses on its error stream (omerr: "PolyMeshT::
+// add_face: complex vertex", "patch re-linking failed"). toTriMesh expects such faces, keeps
+// them on copied vertices and counts them, so these lines would only be noise on the user's
+// console. omerr is one flag for the process: conversions on several threads share it through
+// a count, and it is on again when the last one ends.
+class QuietOpenMeshErrors {
+public:
+    QuietOpenMeshErrors() {
+        const std::lock_guard lock(mutex());
+        if (count()++ == 0) ::omerr().disable();
+    }
+    ~QuietOpenMeshErrors() {
+        const std::lock_guard lock(mutex());
+        if (--count() == 0) ::omerr().enable();
+    }
+    QuietOpenMeshErrors(const QuietOpenMeshErrors&) = delete;
+    QuietOpenMeshErrors& operator=(const QuietOpenMeshErrors&) = delete;
+
+private:
+    static std::mutex& mutex() {
+        static std::mutex m;
+        return m;
+    }
+    static int& count() {
+        static int n = 0;
+        return n;
+    }
+};
+
+}  // namespace
 
 TriMesh::TriMesh() {
     add_property(label_, kFaceLabelProperty);
@@ -29,6 +63,7 @@ void updateNormalsInParallel(TriMesh& mesh) {
 }
 
 TriMesh toTriMesh(const IndexedMesh& in, TriMeshConversion* report) {
+    const QuietOpenMeshErrors quiet;
     TriMesh mesh;
     TriMeshConversion stats;
     const PointCloud& v = in.vertices;
