@@ -121,6 +121,7 @@ struct Server {
             db.setDatabaseName("postgres");
             if (!db.open()) return {};
             QSqlQuery q(db);
+            q.exec("SET client_min_messages = WARNING");
             q.exec(QString::fromStdString("DROP DATABASE IF EXISTS " + name));
             if (!q.exec(QString::fromStdString("CREATE DATABASE " + name))) return {};
             db.close();

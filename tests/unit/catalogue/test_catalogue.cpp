@@ -346,3 +346,63 @@ TEST(CataloguePostgres, AWrongPasswordIsNamed) {
 
 }  // namespace
 }  // namespace lithoscan::test
+
+namespace lithoscan::test {
+namespace {
+
+// A full disk, for real: a 1.5 MB tmpfs (root may mount one, as the tests run in CI).
+class SmallDisk {
+public:
+    SmallDisk() {
+        std::filesystem::create_directories(dir_.path() / "disk");
+        const std::string cmd = "mount -t tmpfs -o size=1536k tmpfs '" + (dir_.path() / "disk").string() + "' 2>/dev/null";
+        mounted_ = std::system(cmd.c_str()) == 0;
+    }
+    ~SmallDisk() {
+        if (mounted_) std::system(("umount '" + (dir_.path() / "disk").string() + "'").c_str());
+    }
+    bool mounted() const { return mounted_; }
+    std::filesystem::path path() const { return dir_.path() / "disk"; }
+
+private:
+    ScratchDir dir_;
+    bool mounted_ = false;
+};
+
+TEST(CatalogueSqlite, AFullDiskIsNamedAndLosesNothingSaved) {
+    SmallDisk disk;
+    if (!disk.mounted()) GTEST_SKIP() << "cannot mount a small tmpfs here (needs root): the full-disk case is not tested";
+    const std::string where = (disk.path() / "full.lithocat").string();
+    {
+        Catalogue c = Catalogue::create(where);
+        ArtifactMetadata m;
+        m.inventory = "LS-1";
+        m.site = "kept";
+        c.addArtifact(m);
+    }
+    Catalogue c = Catalogue::open(where);
+    const auto id = *c.findArtifact("LS-1");
+    // A mesh far larger than the disk: its OM blob does not fit.
+    synth::ToolOptions o;
+    o.type = synth::ToolType::Handaxe;
+    o.seed = 3;
+    o.targetEdge = 0.4;
+    const TriMesh big = toTriMesh(synth::makeStoneTool(o).mesh);
+    ASSERT_GT(big.n_faces() * 52, 3u << 20);  // OM takes about 52 bytes a face: twice the disk
+    try {
+        c.storeMesh(id, big, "too big");
+        FAIL() << "a mesh larger than the disk was stored";
+    } catch (const DatabaseError& e) {
+        const std::string what = e.what();
+        EXPECT_TRUE(what.find("disk is full") != std::string::npos || what.find("I/O error") != std::string::npos) << what;
+        EXPECT_NE(what.find("nothing of this change was saved"), std::string::npos) << what;
+    }
+    // What was saved before is all there, and the catalogue is sound.
+    Catalogue again = Catalogue::open(where);
+    EXPECT_EQ(again.artifact("LS-1").meta.site, "kept");
+    EXPECT_TRUE(again.meshVersions(id).empty());
+    EXPECT_TRUE(again.check().ok());
+}
+
+}  // namespace
+}  // namespace lithoscan::test
