@@ -5,8 +5,8 @@
 // (".lithocat", WAL, foreign keys on) for one workstation and PostgreSQL for a lab.
 //
 // Guarantees: every public call that writes is one transaction (a process killed during it
-// leaves the catalogue as before or with the write complete); on SQLite a writer waits for
-// another one up to `busyTimeoutMs`; edits carry the row version they were based on and a stale
+// leaves the catalogue as before or with the write complete); a writer waits for another one
+// up to `busyTimeoutMs` and then gets Busy; edits carry the row version they were based on and a stale
 // one is refused (Conflict) on both engines. A Catalogue is one connection: use it from one
 // thread at a time (the GUI opens one per worker thread).
 #pragma once
@@ -28,7 +28,7 @@ namespace lithoscan::cat {
 
 struct OpenOptions {
     bool readOnly = false;      // refuse every write with a clear message
-    int busyTimeoutMs = 10000;  // SQLite: how long a writer waits for another
+    int busyTimeoutMs = 10000;  // how long a writer waits for another (SQLite's busy handler, PostgreSQL's lock_timeout)
     std::string user;           // who the history names; "" = the login name
 };
 

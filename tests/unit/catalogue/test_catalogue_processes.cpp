@@ -289,12 +289,6 @@ protected:
     std::unique_ptr<Place> place_;
 };
 
-class CatalogueProcessesSqlite : public ::testing::Test {
-protected:
-    void SetUp() override { place_ = std::make_unique<Place>(Engine::Sqlite); }
-    std::unique_ptr<Place> place_;
-};
-
 class CatalogueProcessesPostgres : public ::testing::Test {
 protected:
     void SetUp() override { place_ = std::make_unique<Place>(Engine::Postgres); }
@@ -459,13 +453,11 @@ TEST_P(CatalogueProcesses, TwoSimultaneousEditsOfOneVersionMakeExactlyOneChange)
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Engines, CatalogueProcesses, ::testing::Values(Engine::Sqlite, Engine::Postgres), engineName);
-
-// --- SQLite: the second writer waits, up to its busy timeout --------------------------------------
+// --- the second writer waits, up to its busy timeout (SQLite's busy handler, PostgreSQL's lock_timeout) ---
 
 // A program holds the write lock for 2 s; an edit started meanwhile with a 10 s busy timeout waits
 // and succeeds after the first program's commit, and the history shows both edits in order.
-TEST_F(CatalogueProcessesSqlite, ASecondWriterWaitsForTheFirstAndThenSaves) {
+TEST_P(CatalogueProcesses, ASecondWriterWaitsForTheFirstAndThenSaves) {
     Worker holder({"hold-lock", place_->location(), kInventory, "2", "--value", "held", "--user", "holder"});
     ASSERT_TRUE(holder.waitForLine("locked", 30)) << holder.output();
     const auto started = Clock::now();
@@ -495,7 +487,7 @@ TEST_F(CatalogueProcessesSqlite, ASecondWriterWaitsForTheFirstAndThenSaves) {
 
 // A program holds the write lock for 3 s; an edit that may wait only 300 ms gives up with Busy and
 // a message saying another program is writing, and changes nothing.
-TEST_F(CatalogueProcessesSqlite, AWriterThatCannotWaitLongEnoughIsToldAnotherProgramIsWriting) {
+TEST_P(CatalogueProcesses, AWriterThatCannotWaitLongEnoughIsToldAnotherProgramIsWriting) {
     std::int64_t v = 0;
     {
         Catalogue catalogue = place_->open();
@@ -516,6 +508,8 @@ TEST_F(CatalogueProcessesSqlite, AWriterThatCannotWaitLongEnoughIsToldAnotherPro
     EXPECT_EQ(row.rowVersion, v + 1);
     for (const HistoryEntry& h : catalogue.history(row.id)) EXPECT_NE(h.who, "impatient") << h.action << " " << h.newValue;
 }
+
+INSTANTIATE_TEST_SUITE_P(Engines, CatalogueProcesses, ::testing::Values(Engine::Sqlite, Engine::Postgres), engineName);
 
 // --- PostgreSQL: the server ends the session -------------------------------------------------------
 
