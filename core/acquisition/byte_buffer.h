@@ -22,7 +22,11 @@ public:
         std::memcpy(b, &v, sizeof(T));
         if constexpr (std::endian::native == std::endian::big)
             for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
-        out_.insert(out_.end(), b, b + sizeof(T));
+        // resize + memcpy rather than insert: GCC 12 sees phantom overflows in vector's range
+        // insert of a small array (-Wstringop-overflow, -Warray-bounds) once inlined.
+        const std::size_t at = out_.size();
+        out_.resize(at + sizeof(T));
+        std::memcpy(out_.data() + at, b, sizeof(T));
         return *this;
     }
     // A fixed-size, NUL-padded text field (truncated to `size`).
@@ -31,7 +35,10 @@ public:
         return *this;
     }
     ByteWriter& putBytes(std::span<const std::uint8_t> b) {
-        out_.insert(out_.end(), b.begin(), b.end());
+        if (b.empty()) return *this;
+        const std::size_t at = out_.size();
+        out_.resize(at + b.size());
+        std::memcpy(out_.data() + at, b.data(), b.size());
         return *this;
     }
 

@@ -236,7 +236,8 @@ int main(int argc, char** argv) {
         }
     }
 #ifndef LITHOSCAN_WITH_CGAL
-    cgal = false;
+    cgal = false;  // no CGAL in this build: --no-cgal is implied
+    (void)cgal;
 #endif
     const std::vector<Case> cases = {
         {"hand axe, 25 holes", synth::ToolType::Handaxe, 60, 60000, 25, 2500, 0},
