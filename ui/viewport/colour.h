@@ -13,8 +13,8 @@ enum class Head : std::uint8_t;  // core/geometry/head.h; declared here to keep 
 namespace lithoscan::ui {
 
 struct Rgb {
-  std::uint8_t r = 0, g = 0, b = 0;
-  friend bool operator==(const Rgb&, const Rgb&) = default;
+    std::uint8_t r = 0, g = 0, b = 0;
+    friend bool operator==(const Rgb&, const Rgb&) = default;
 };
 
 // The colour a head's points are drawn in; Head::Unknown is grey.
@@ -22,13 +22,13 @@ Rgb headColour(Head head) noexcept;
 
 // Face label -> colour; labels without an entry get `fallback`.
 struct LabelColours {
-  std::unordered_map<std::int32_t, Rgb> colours;
-  Rgb fallback{190, 185, 175};
+    std::unordered_map<std::int32_t, Rgb> colours;
+    Rgb fallback{190, 185, 175};
 
-  Rgb operator()(std::int32_t label) const {
-    auto it = colours.find(label);
-    return it == colours.end() ? fallback : it->second;
-  }
+    Rgb operator()(std::int32_t label) const {
+        auto it = colours.find(label);
+        return it == colours.end() ? fallback : it->second;
+    }
 };
 
 }  // namespace lithoscan::ui

@@ -11,17 +11,15 @@
 namespace lithoscan::ui::detail {
 
 class TrackballStyle : public vtkInteractorStyleTrackballCamera {
- public:
-  static TrackballStyle* New();
-  vtkTypeMacro(TrackballStyle, vtkInteractorStyleTrackballCamera)
-  void OnChar() override;
+public:
+    static TrackballStyle* New();
+    vtkTypeMacro(TrackballStyle, vtkInteractorStyleTrackballCamera) void OnChar() override;
 };
 
 class TopDownStyle : public TrackballStyle {
- public:
-  static TopDownStyle* New();
-  vtkTypeMacro(TopDownStyle, TrackballStyle)
-  void OnLeftButtonDown() override;
+public:
+    static TopDownStyle* New();
+    vtkTypeMacro(TopDownStyle, TrackballStyle) void OnLeftButtonDown() override;
 };
 
 }  // namespace lithoscan::ui::detail

@@ -24,37 +24,37 @@ class vtkPolyData;
 namespace lithoscan::ui {
 
 class MeshActor {
- public:
-  MeshActor();
-  ~MeshActor();
-  MeshActor(const MeshActor&) = delete;
-  MeshActor& operator=(const MeshActor&) = delete;
+public:
+    MeshActor();
+    ~MeshActor();
+    MeshActor(const MeshActor&) = delete;
+    MeshActor& operator=(const MeshActor&) = delete;
 
-  // Replaces the geometry. xyz holds 3 floats per vertex, triangles 3 vertex indices per face,
-  // labels nothing or one label per face (coloured by `colours`; no labels: the fallback
-  // colour). Throws std::invalid_argument on sizes that disagree or indices out of range.
-  void setMesh(std::span<const float> xyz, std::span<const std::uint32_t> triangles,
-               std::span<const std::int32_t> labels = {}, const LabelColours& colours = {});
+    // Replaces the geometry. xyz holds 3 floats per vertex, triangles 3 vertex indices per face,
+    // labels nothing or one label per face (coloured by `colours`; no labels: the fallback
+    // colour). Throws std::invalid_argument on sizes that disagree or indices out of range.
+    void setMesh(std::span<const float> xyz, std::span<const std::uint32_t> triangles, std::span<const std::int32_t> labels = {},
+                 const LabelColours& colours = {});
 
-  // Recolours every face from its label (one per face), or from 3 bytes per face.
-  void setFaceLabels(std::span<const std::int32_t> labels, const LabelColours& colours);
-  void setFaceColours(std::span<const std::uint8_t> rgb);
-  // Recolours the listed faces only (a brush stroke); ids out of range throw.
-  void paintFaces(std::span<const std::uint32_t> faces, Rgb colour);
-  Rgb faceColour(std::size_t face) const;
+    // Recolours every face from its label (one per face), or from 3 bytes per face.
+    void setFaceLabels(std::span<const std::int32_t> labels, const LabelColours& colours);
+    void setFaceColours(std::span<const std::uint8_t> rgb);
+    // Recolours the listed faces only (a brush stroke); ids out of range throw.
+    void paintFaces(std::span<const std::uint32_t> faces, Rgb colour);
+    Rgb faceColour(std::size_t face) const;
 
-  std::size_t vertexCount() const noexcept;
-  std::size_t faceCount() const noexcept;
+    std::size_t vertexCount() const noexcept;
+    std::size_t faceCount() const noexcept;
 
-  void setVisible(bool visible);
-  bool isVisible() const noexcept;
+    void setVisible(bool visible);
+    bool isVisible() const noexcept;
 
-  vtkActor* actor() const noexcept;
-  vtkPolyData* polyData() const noexcept;
+    vtkActor* actor() const noexcept;
+    vtkPolyData* polyData() const noexcept;
 
- private:
-  struct Impl;
-  std::unique_ptr<Impl> d_;
+private:
+    struct Impl;
+    std::unique_ptr<Impl> d_;
 };
 
 }  // namespace lithoscan::ui

@@ -26,45 +26,45 @@ class vtkPolyData;
 namespace lithoscan::ui {
 
 class PointStreamActor {
- public:
-  PointStreamActor();
-  ~PointStreamActor();
-  PointStreamActor(const PointStreamActor&) = delete;
-  PointStreamActor& operator=(const PointStreamActor&) = delete;
+public:
+    PointStreamActor();
+    ~PointStreamActor();
+    PointStreamActor(const PointStreamActor&) = delete;
+    PointStreamActor& operator=(const PointStreamActor&) = delete;
 
-  // Appends xyz.size() / 3 points with their colours (rgb.size() == xyz.size()). Throws
-  // std::invalid_argument when the sizes disagree.
-  void append(std::span<const float> xyz, std::span<const std::uint8_t> rgb);
-  // Appends points that all take one colour, e.g. headColour(head).
-  void append(std::span<const float> xyz, Rgb colour);
-  void append(std::span<const float> xyz, Head head) { append(xyz, headColour(head)); }
+    // Appends xyz.size() / 3 points with their colours (rgb.size() == xyz.size()). Throws
+    // std::invalid_argument when the sizes disagree.
+    void append(std::span<const float> xyz, std::span<const std::uint8_t> rgb);
+    // Appends points that all take one colour, e.g. headColour(head).
+    void append(std::span<const float> xyz, Rgb colour);
+    void append(std::span<const float> xyz, Head head) { append(xyz, headColour(head)); }
 
-  // Removes every point; keeps the allocated capacity for the next scan.
-  void clear();
+    // Removes every point; keeps the allocated capacity for the next scan.
+    void clear();
 
-  std::size_t size() const noexcept;      // points appended since the last clear()
-  std::size_t capacity() const noexcept;  // points the arrays hold without reallocating
-  std::size_t reallocations() const noexcept;  // times the position array grew
+    std::size_t size() const noexcept;           // points appended since the last clear()
+    std::size_t capacity() const noexcept;       // points the arrays hold without reallocating
+    std::size_t reallocations() const noexcept;  // times the position array grew
 
-  // At most this many points are drawn (0, the default: all). Past the budget every 2nd, 4th,
-  // ... point is drawn, so the frame time stays bounded on software OpenGL (Mesa llvmpipe
-  // draws about a million points a second on two cores); every point stays in the data.
-  // Halving the drawn set is done in place, so the cost per block stays its own size.
-  void setDisplayBudget(std::size_t maxDrawnPoints);
-  std::size_t displayBudget() const noexcept;
-  std::size_t drawnCount() const noexcept;  // points in the drawn set
+    // At most this many points are drawn (0, the default: all). Past the budget every 2nd, 4th,
+    // ... point is drawn, so the frame time stays bounded on software OpenGL (Mesa llvmpipe
+    // draws about a million points a second on two cores); every point stays in the data.
+    // Halving the drawn set is done in place, so the cost per block stays its own size.
+    void setDisplayBudget(std::size_t maxDrawnPoints);
+    std::size_t displayBudget() const noexcept;
+    std::size_t drawnCount() const noexcept;  // points in the drawn set
 
-  void setPointSize(float pixels);
-  float pointSize() const noexcept;
-  void setVisible(bool visible);
-  bool isVisible() const noexcept;
+    void setPointSize(float pixels);
+    float pointSize() const noexcept;
+    void setVisible(bool visible);
+    bool isVisible() const noexcept;
 
-  vtkActor* actor() const noexcept;
-  vtkPolyData* polyData() const noexcept;
+    vtkActor* actor() const noexcept;
+    vtkPolyData* polyData() const noexcept;
 
- private:
-  struct Impl;
-  std::unique_ptr<Impl> d_;
+private:
+    struct Impl;
+    std::unique_ptr<Impl> d_;
 };
 
 }  // namespace lithoscan::ui

@@ -23,30 +23,30 @@ class QSurface;
 namespace lithoscan::ui {
 
 struct VtkViewport::Impl {
-  vtkNew<vtkGenericOpenGLRenderWindow> window;
-  vtkNew<vtkRenderer> renderer;
-  vtkNew<vtkGenericRenderWindowInteractor> interactor;
-  vtkNew<detail::TrackballStyle> trackball;
-  vtkNew<detail::TopDownStyle> topDown;
-  vtkNew<vtkPointPicker> pointPicker;
-  std::vector<vtkSmartPointer<vtkActor>> clouds;
-  // A mesh with the search tree pickFace casts its rays into. The tree is built on the first
-  // pick after the mesh's positions or triangles change. It searches its own vtkPolyData that
-  // shares the mesh's points and triangles but not its colours: VTK 9.1's locator rebuilds
-  // itself whenever its data set is modified, and recolouring (annotation) modifies the mesh.
-  struct Mesh {
-    vtkSmartPointer<vtkActor> actor;
-    vtkSmartPointer<vtkPolyData> faces;
-    vtkSmartPointer<vtkStaticCellLocator> locator;
-    vtkMTimeType builtAt = 0;
-  };
-  std::vector<Mesh> meshes;
-  InteractionMode mode = InteractionMode::Trackball;
-  QOpenGLContext* context = nullptr;  // the widget's, while it exists
-  QSurface* surface = nullptr;        // the surface Qt made it current on
+    vtkNew<vtkGenericOpenGLRenderWindow> window;
+    vtkNew<vtkRenderer> renderer;
+    vtkNew<vtkGenericRenderWindowInteractor> interactor;
+    vtkNew<detail::TrackballStyle> trackball;
+    vtkNew<detail::TopDownStyle> topDown;
+    vtkNew<vtkPointPicker> pointPicker;
+    std::vector<vtkSmartPointer<vtkActor>> clouds;
+    // A mesh with the search tree pickFace casts its rays into. The tree is built on the first
+    // pick after the mesh's positions or triangles change. It searches its own vtkPolyData that
+    // shares the mesh's points and triangles but not its colours: VTK 9.1's locator rebuilds
+    // itself whenever its data set is modified, and recolouring (annotation) modifies the mesh.
+    struct Mesh {
+        vtkSmartPointer<vtkActor> actor;
+        vtkSmartPointer<vtkPolyData> faces;
+        vtkSmartPointer<vtkStaticCellLocator> locator;
+        vtkMTimeType builtAt = 0;
+    };
+    std::vector<Mesh> meshes;
+    InteractionMode mode = InteractionMode::Trackball;
+    QOpenGLContext* context = nullptr;  // the widget's, while it exists
+    QSurface* surface = nullptr;        // the surface Qt made it current on
 
-  // Device pixels of the widget (VTK works in them, Qt's events in logical pixels).
-  double dpr = 1.0;
+    // Device pixels of the widget (VTK works in them, Qt's events in logical pixels).
+    double dpr = 1.0;
 };
 
 }  // namespace lithoscan::ui

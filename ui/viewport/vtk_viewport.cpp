@@ -31,339 +31,330 @@ namespace {
 // on; QOpenGLWidget::makeCurrent() would also rebind Qt's framebuffer behind VTK's state
 // cache (DESIGN.md section 4).
 void onMakeCurrent(vtkObject*, unsigned long, void* clientData, void*) {
-  auto* d = static_cast<VtkViewport::Impl*>(clientData);
-  if (d->context == nullptr || d->surface == nullptr) return;
-  if (QOpenGLContext::currentContext() != d->context) d->context->makeCurrent(d->surface);
+    auto* d = static_cast<VtkViewport::Impl*>(clientData);
+    if (d->context == nullptr || d->surface == nullptr) return;
+    if (QOpenGLContext::currentContext() != d->context) d->context->makeCurrent(d->surface);
 }
 
 void onIsCurrent(vtkObject*, unsigned long, void* clientData, void* callData) {
-  auto* d = static_cast<VtkViewport::Impl*>(clientData);
-  *static_cast<bool*>(callData) =
-      d->context != nullptr && QOpenGLContext::currentContext() == d->context;
+    auto* d = static_cast<VtkViewport::Impl*>(clientData);
+    *static_cast<bool*>(callData) = d->context != nullptr && QOpenGLContext::currentContext() == d->context;
 }
 
 // The interactor renders through this (its own rendering is off): a repaint request.
-void onInteractorRender(vtkObject*, unsigned long, void* clientData, void*) {
-  static_cast<VtkViewport*>(clientData)->render();
-}
+void onInteractorRender(vtkObject*, unsigned long, void* clientData, void*) { static_cast<VtkViewport*>(clientData)->render(); }
 
-vtkSmartPointer<vtkCallbackCommand> callback(void (*f)(vtkObject*, unsigned long, void*, void*),
-                                             void* clientData) {
-  auto command = vtkSmartPointer<vtkCallbackCommand>::New();
-  command->SetCallback(f);
-  command->SetClientData(clientData);
-  return command;
+vtkSmartPointer<vtkCallbackCommand> callback(void (*f)(vtkObject*, unsigned long, void*, void*), void* clientData) {
+    auto command = vtkSmartPointer<vtkCallbackCommand>::New();
+    command->SetCallback(f);
+    command->SetClientData(clientData);
+    return command;
 }
 
 // The mesh behind an actor.
-vtkPolyData* meshOf(vtkActor* actor) {
-  return vtkPolyData::SafeDownCast(actor->GetMapper()->GetInput());
-}
+vtkPolyData* meshOf(vtkActor* actor) { return vtkPolyData::SafeDownCast(actor->GetMapper()->GetInput()); }
 
 // When the positions or triangles of a mesh last changed: what its search tree depends on.
 vtkMTimeType geometryTime(vtkPolyData* poly) {
-  vtkMTimeType t = 0;
-  if (poly->GetPoints() != nullptr) t = std::max(t, poly->GetPoints()->GetMTime());
-  if (poly->GetPolys() != nullptr) t = std::max(t, poly->GetPolys()->GetMTime());
-  return t;
+    vtkMTimeType t = 0;
+    if (poly->GetPoints() != nullptr) t = std::max(t, poly->GetPoints()->GetMTime());
+    if (poly->GetPolys() != nullptr) t = std::max(t, poly->GetPolys()->GetMTime());
+    return t;
 }
 
 // The world points where the ray through a display pixel (device pixels, y up) meets the near
 // and far clipping planes.
-std::pair<std::array<double, 3>, std::array<double, 3>> pickRay(vtkRenderer* renderer, double x,
-                                                                double y) {
-  std::array<double, 3> ends[2];
-  for (int k = 0; k < 2; ++k) {
-    renderer->SetDisplayPoint(x, y, k);
-    renderer->DisplayToWorld();
-    double w[4];
-    renderer->GetWorldPoint(w);
-    for (int c = 0; c < 3; ++c) ends[k][static_cast<std::size_t>(c)] = w[c] / w[3];
-  }
-  return {ends[0], ends[1]};
+std::pair<std::array<double, 3>, std::array<double, 3>> pickRay(vtkRenderer* renderer, double x, double y) {
+    std::array<double, 3> ends[2];
+    for (int k = 0; k < 2; ++k) {
+        renderer->SetDisplayPoint(x, y, k);
+        renderer->DisplayToWorld();
+        double w[4];
+        renderer->GetWorldPoint(w);
+        for (int c = 0; c < 3; ++c) ends[k][static_cast<std::size_t>(c)] = w[c] / w[3];
+    }
+    return {ends[0], ends[1]};
 }
 
 }  // namespace
 
 void VtkViewport::setDefaultSurfaceFormat() {
-  QSurfaceFormat format = QSurfaceFormat::defaultFormat();
-  format.setRenderableType(QSurfaceFormat::OpenGL);
-  format.setVersion(3, 2);
-  format.setProfile(QSurfaceFormat::CoreProfile);
-  format.setDepthBufferSize(24);
-  format.setStencilBufferSize(0);
-  format.setSamples(0);
-  format.setAlphaBufferSize(8);
-  QSurfaceFormat::setDefaultFormat(format);
+    QSurfaceFormat format = QSurfaceFormat::defaultFormat();
+    format.setRenderableType(QSurfaceFormat::OpenGL);
+    format.setVersion(3, 2);
+    format.setProfile(QSurfaceFormat::CoreProfile);
+    format.setDepthBufferSize(24);
+    format.setStencilBufferSize(0);
+    format.setSamples(0);
+    format.setAlphaBufferSize(8);
+    QSurfaceFormat::setDefaultFormat(format);
 }
 
 VtkViewport::VtkViewport(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_unique<Impl>()) {
-  setFocusPolicy(Qt::StrongFocus);
-  setMouseTracking(true);
-  setMinimumSize(64, 64);
+    setFocusPolicy(Qt::StrongFocus);
+    setMouseTracking(true);
+    setMinimumSize(64, 64);
 
-  auto* window = d_->window.Get();
-  window->SetReadyForRendering(false);  // until initializeGL gives it a context
-  window->SetFrameBlitModeToNoBlit();   // paintGL blits into the widget's framebuffer
-  window->SetMultiSamples(0);
-  window->SetIsDirect(true);
-  window->SetSupportsOpenGL(true);
-  window->AddObserver(vtkCommand::WindowMakeCurrentEvent, callback(onMakeCurrent, d_.get()));
-  window->AddObserver(vtkCommand::WindowIsCurrentEvent, callback(onIsCurrent, d_.get()));
-  window->AddRenderer(d_->renderer);
+    auto* window = d_->window.Get();
+    window->SetReadyForRendering(false);  // until initializeGL gives it a context
+    window->SetFrameBlitModeToNoBlit();   // paintGL blits into the widget's framebuffer
+    window->SetMultiSamples(0);
+    window->SetIsDirect(true);
+    window->SetSupportsOpenGL(true);
+    window->AddObserver(vtkCommand::WindowMakeCurrentEvent, callback(onMakeCurrent, d_.get()));
+    window->AddObserver(vtkCommand::WindowIsCurrentEvent, callback(onIsCurrent, d_.get()));
+    window->AddRenderer(d_->renderer);
 
-  d_->renderer->SetBackground(0.13, 0.14, 0.16);
-  d_->renderer->GetActiveCamera()->ParallelProjectionOff();
+    d_->renderer->SetBackground(0.13, 0.14, 0.16);
+    d_->renderer->GetActiveCamera()->ParallelProjectionOff();
 
-  d_->interactor->SetRenderWindow(window);
-  d_->interactor->EnableRenderOff();
-  d_->interactor->AddObserver(vtkCommand::RenderEvent, callback(onInteractorRender, this));
-  d_->interactor->SetInteractorStyle(d_->trackball);
-  d_->interactor->Initialize();
+    d_->interactor->SetRenderWindow(window);
+    d_->interactor->EnableRenderOff();
+    d_->interactor->AddObserver(vtkCommand::RenderEvent, callback(onInteractorRender, this));
+    d_->interactor->SetInteractorStyle(d_->trackball);
+    d_->interactor->Initialize();
 
-  d_->pointPicker->SetTolerance(0.005);  // of the window's diagonal
-  d_->pointPicker->PickFromListOn();
+    d_->pointPicker->SetTolerance(0.005);  // of the window's diagonal
+    d_->pointPicker->PickFromListOn();
 }
 
 VtkViewport::~VtkViewport() {
-  // Release VTK's GL objects while the context is still there (QOpenGLWidget's destructor
-  // destroys it after this one, when d_ is gone: no more calls from its signal).
-  if (d_->context != nullptr) {
-    disconnect(d_->context, nullptr, this, nullptr);
-    makeCurrent();
-    d_->window->Finalize();
-    doneCurrent();
-    d_->context = nullptr;
-    d_->surface = nullptr;
-  }
-  // The observers point into d_, whose members die one by one after this.
-  d_->window->RemoveAllObservers();
-  d_->interactor->RemoveAllObservers();
-  d_->interactor->SetRenderWindow(nullptr);
+    // Release VTK's GL objects while the context is still there (QOpenGLWidget's destructor
+    // destroys it after this one, when d_ is gone: no more calls from its signal).
+    if (d_->context != nullptr) {
+        disconnect(d_->context, nullptr, this, nullptr);
+        makeCurrent();
+        d_->window->Finalize();
+        doneCurrent();
+        d_->context = nullptr;
+        d_->surface = nullptr;
+    }
+    // The observers point into d_, whose members die one by one after this.
+    d_->window->RemoveAllObservers();
+    d_->interactor->RemoveAllObservers();
+    d_->interactor->SetRenderWindow(nullptr);
 }
 
 void VtkViewport::initializeGL() {
-  // A new context (the first, or a new one after the widget moved to another window).
-  d_->context = context();
-  d_->surface = context()->surface();
-  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] {
-    if (d_->context == nullptr) return;
-    makeCurrent();
-    d_->window->ReleaseGraphicsResources(d_->window);
-    doneCurrent();
-    d_->context = nullptr;
-    d_->surface = nullptr;
-    d_->window->SetReadyForRendering(false);
-  }, Qt::DirectConnection);
+    // A new context (the first, or a new one after the widget moved to another window).
+    d_->context = context();
+    d_->surface = context()->surface();
+    connect(
+        context(), &QOpenGLContext::aboutToBeDestroyed, this,
+        [this] {
+            if (d_->context == nullptr) return;
+            makeCurrent();
+            d_->window->ReleaseGraphicsResources(d_->window);
+            doneCurrent();
+            d_->context = nullptr;
+            d_->surface = nullptr;
+            d_->window->SetReadyForRendering(false);
+        },
+        Qt::DirectConnection);
 
-  auto* window = d_->window.Get();
-  window->SetReadyForRendering(true);
-  window->SetOwnContext(0);
-  window->OpenGLInitContext();
+    auto* window = d_->window.Get();
+    window->SetReadyForRendering(true);
+    window->SetOwnContext(0);
+    window->OpenGLInitContext();
 }
 
 void VtkViewport::resizeGL(int, int) {
-  d_->dpr = devicePixelRatioF();
-  const int w = std::max(1, static_cast<int>(std::lround(width() * d_->dpr)));
-  const int h = std::max(1, static_cast<int>(std::lround(height() * d_->dpr)));
-  d_->window->SetSize(w, h);
-  d_->interactor->SetSize(w, h);
-  d_->interactor->InvokeEvent(vtkCommand::ConfigureEvent, nullptr);
+    d_->dpr = devicePixelRatioF();
+    const int w = std::max(1, static_cast<int>(std::lround(width() * d_->dpr)));
+    const int h = std::max(1, static_cast<int>(std::lround(height() * d_->dpr)));
+    d_->window->SetSize(w, h);
+    d_->interactor->SetSize(w, h);
+    d_->interactor->InvokeEvent(vtkCommand::ConfigureEvent, nullptr);
 }
 
 void VtkViewport::paintGL() {
-  if (d_->context == nullptr) return;
-  auto* window = d_->window.Get();
-  const int* size = window->GetSize();
-  auto* state = window->GetState();
-  state->Reset();  // Qt changed GL behind VTK's cache: read it again
-  state->Push();
-  state->vtkglDepthFunc(GL_LEQUAL);  // Qt leaves GL_LESS, VTK expects GL_LEQUAL
-  window->Render();
-  state->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
-  state->vtkglDrawBuffer(GL_COLOR_ATTACHMENT0);
-  window->BlitDisplayFramebuffer(0, 0, 0, size[0], size[1], 0, 0, size[0], size[1],
-                                 GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  // An opaque frame: Mesa would otherwise blend it with what is behind the window.
-  state->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
-  state->vtkglClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-  state->vtkglClear(GL_COLOR_BUFFER_BIT);
-  state->Pop();
-  emit frameRendered();
+    if (d_->context == nullptr) return;
+    auto* window = d_->window.Get();
+    const int* size = window->GetSize();
+    auto* state = window->GetState();
+    state->Reset();  // Qt changed GL behind VTK's cache: read it again
+    state->Push();
+    state->vtkglDepthFunc(GL_LEQUAL);  // Qt leaves GL_LESS, VTK expects GL_LEQUAL
+    window->Render();
+    state->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
+    state->vtkglDrawBuffer(GL_COLOR_ATTACHMENT0);
+    window->BlitDisplayFramebuffer(0, 0, 0, size[0], size[1], 0, 0, size[0], size[1], GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    // An opaque frame: Mesa would otherwise blend it with what is behind the window.
+    state->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
+    state->vtkglClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    state->vtkglClear(GL_COLOR_BUFFER_BIT);
+    state->Pop();
+    emit frameRendered();
 }
 
 void VtkViewport::add(PointStreamActor& cloud) {
-  vtkActor* actor = cloud.actor();
-  if (std::find(d_->clouds.begin(), d_->clouds.end(), actor) != d_->clouds.end()) return;
-  d_->clouds.emplace_back(actor);
-  d_->renderer->AddActor(actor);
-  render();
+    vtkActor* actor = cloud.actor();
+    if (std::find(d_->clouds.begin(), d_->clouds.end(), actor) != d_->clouds.end()) return;
+    d_->clouds.emplace_back(actor);
+    d_->renderer->AddActor(actor);
+    render();
 }
 
 void VtkViewport::add(MeshActor& mesh) {
-  vtkActor* actor = mesh.actor();
-  for (const auto& m : d_->meshes)
-    if (m.actor == actor) return;
-  Impl::Mesh entry;
-  entry.actor = actor;
-  entry.faces = vtkSmartPointer<vtkPolyData>::New();
-  entry.locator = vtkSmartPointer<vtkStaticCellLocator>::New();
-  d_->meshes.push_back(std::move(entry));
-  d_->renderer->AddActor(actor);
-  render();
+    vtkActor* actor = mesh.actor();
+    for (const auto& m : d_->meshes)
+        if (m.actor == actor) return;
+    Impl::Mesh entry;
+    entry.actor = actor;
+    entry.faces = vtkSmartPointer<vtkPolyData>::New();
+    entry.locator = vtkSmartPointer<vtkStaticCellLocator>::New();
+    d_->meshes.push_back(std::move(entry));
+    d_->renderer->AddActor(actor);
+    render();
 }
 
 void VtkViewport::remove(PointStreamActor& cloud) {
-  vtkActor* actor = cloud.actor();
-  std::erase_if(d_->clouds, [actor](const auto& a) { return a == actor; });
-  d_->renderer->RemoveActor(actor);
-  render();
+    vtkActor* actor = cloud.actor();
+    std::erase_if(d_->clouds, [actor](const auto& a) { return a == actor; });
+    d_->renderer->RemoveActor(actor);
+    render();
 }
 
 void VtkViewport::remove(MeshActor& mesh) {
-  vtkActor* actor = mesh.actor();
-  std::erase_if(d_->meshes, [actor](const Impl::Mesh& m) { return m.actor == actor; });
-  d_->renderer->RemoveActor(actor);
-  render();
+    vtkActor* actor = mesh.actor();
+    std::erase_if(d_->meshes, [actor](const Impl::Mesh& m) { return m.actor == actor; });
+    d_->renderer->RemoveActor(actor);
+    render();
 }
 
 void VtkViewport::setBackground(const QColor& colour) {
-  d_->renderer->SetBackground(colour.redF(), colour.greenF(), colour.blueF());
-  render();
+    d_->renderer->SetBackground(colour.redF(), colour.greenF(), colour.blueF());
+    render();
 }
 
 void VtkViewport::setInteractionMode(InteractionMode mode) {
-  d_->mode = mode;
-  if (mode == InteractionMode::TopDown) {
-    d_->interactor->SetInteractorStyle(d_->topDown);
-    setStandardView(StandardView::Top);
-  } else {
-    d_->interactor->SetInteractorStyle(d_->trackball);
-  }
+    d_->mode = mode;
+    if (mode == InteractionMode::TopDown) {
+        d_->interactor->SetInteractorStyle(d_->topDown);
+        setStandardView(StandardView::Top);
+    } else {
+        d_->interactor->SetInteractorStyle(d_->trackball);
+    }
 }
 
 InteractionMode VtkViewport::interactionMode() const noexcept { return d_->mode; }
 
 void VtkViewport::setOrthographic(bool orthographic) {
-  auto* camera = d_->renderer->GetActiveCamera();
-  if (orthographic == (camera->GetParallelProjection() != 0)) return;
-  if (orthographic) {
-    // Keep what is in view: the half-height the perspective frustum has at the focal point.
-    const double halfAngle = camera->GetViewAngle() * 0.5 * std::numbers::pi / 180.0;
-    camera->SetParallelScale(camera->GetDistance() * std::tan(halfAngle));
-  }
-  camera->SetParallelProjection(orthographic);
-  d_->renderer->ResetCameraClippingRange();
-  render();
+    auto* camera = d_->renderer->GetActiveCamera();
+    if (orthographic == (camera->GetParallelProjection() != 0)) return;
+    if (orthographic) {
+        // Keep what is in view: the half-height the perspective frustum has at the focal point.
+        const double halfAngle = camera->GetViewAngle() * 0.5 * std::numbers::pi / 180.0;
+        camera->SetParallelScale(camera->GetDistance() * std::tan(halfAngle));
+    }
+    camera->SetParallelProjection(orthographic);
+    d_->renderer->ResetCameraClippingRange();
+    render();
 }
 
-bool VtkViewport::isOrthographic() const {
-  return d_->renderer->GetActiveCamera()->GetParallelProjection() != 0;
-}
+bool VtkViewport::isOrthographic() const { return d_->renderer->GetActiveCamera()->GetParallelProjection() != 0; }
 
 void VtkViewport::setStandardView(StandardView view) {
-  // Direction of projection and view-up of each view (see StandardView).
-  struct Pose {
-    double dop[3];
-    double up[3];
-  };
-  static constexpr Pose poses[] = {
-      {{0, 1, 0}, {0, 0, 1}},   // Front
-      {{0, -1, 0}, {0, 0, 1}},  // Back
-      {{1, 0, 0}, {0, 0, 1}},   // Left
-      {{-1, 0, 0}, {0, 0, 1}},  // Right
-      {{0, 0, -1}, {0, 1, 0}},  // Top
-      {{0, 0, 1}, {0, 1, 0}},   // Bottom
-  };
-  const Pose& pose = poses[static_cast<int>(view)];
-  auto* camera = d_->renderer->GetActiveCamera();
-  double focal[3];
-  camera->GetFocalPoint(focal);
-  const double distance = camera->GetDistance();
-  camera->SetPosition(focal[0] - pose.dop[0] * distance, focal[1] - pose.dop[1] * distance,
-                      focal[2] - pose.dop[2] * distance);
-  camera->SetViewUp(pose.up[0], pose.up[1], pose.up[2]);
-  resetCamera();
+    // Direction of projection and view-up of each view (see StandardView).
+    struct Pose {
+        double dop[3];
+        double up[3];
+    };
+    static constexpr Pose poses[] = {
+        {{0, 1, 0}, {0, 0, 1}},   // Front
+        {{0, -1, 0}, {0, 0, 1}},  // Back
+        {{1, 0, 0}, {0, 0, 1}},   // Left
+        {{-1, 0, 0}, {0, 0, 1}},  // Right
+        {{0, 0, -1}, {0, 1, 0}},  // Top
+        {{0, 0, 1}, {0, 1, 0}},   // Bottom
+    };
+    const Pose& pose = poses[static_cast<int>(view)];
+    auto* camera = d_->renderer->GetActiveCamera();
+    double focal[3];
+    camera->GetFocalPoint(focal);
+    const double distance = camera->GetDistance();
+    camera->SetPosition(focal[0] - pose.dop[0] * distance, focal[1] - pose.dop[1] * distance, focal[2] - pose.dop[2] * distance);
+    camera->SetViewUp(pose.up[0], pose.up[1], pose.up[2]);
+    resetCamera();
 }
 
 void VtkViewport::resetCamera() {
-  d_->renderer->ResetCamera();
-  render();
+    d_->renderer->ResetCamera();
+    render();
 }
 
 void VtkViewport::resetCamera(const std::array<double, 6>& bounds) {
-  double b[6];
-  std::copy(bounds.begin(), bounds.end(), b);
-  d_->renderer->ResetCamera(b);
-  render();
+    double b[6];
+    std::copy(bounds.begin(), bounds.end(), b);
+    d_->renderer->ResetCamera(b);
+    render();
 }
 
 std::array<double, 3> VtkViewport::cameraDirection() const {
-  double dop[3];
-  d_->renderer->GetActiveCamera()->GetDirectionOfProjection(dop);
-  return {dop[0], dop[1], dop[2]};
+    double dop[3];
+    d_->renderer->GetActiveCamera()->GetDirectionOfProjection(dop);
+    return {dop[0], dop[1], dop[2]};
 }
 
 std::array<double, 3> VtkViewport::cameraViewUp() const {
-  double up[3];
-  d_->renderer->GetActiveCamera()->GetViewUp(up);
-  return {up[0], up[1], up[2]};
+    double up[3];
+    d_->renderer->GetActiveCamera()->GetViewUp(up);
+    return {up[0], up[1], up[2]};
 }
 
 std::array<double, 3> VtkViewport::cameraFocalPoint() const {
-  double f[3];
-  d_->renderer->GetActiveCamera()->GetFocalPoint(f);
-  return {f[0], f[1], f[2]};
+    double f[3];
+    d_->renderer->GetActiveCamera()->GetFocalPoint(f);
+    return {f[0], f[1], f[2]};
 }
 
 std::optional<PickHit> VtkViewport::pickPoint(QPoint pixel) const {
-  if (d_->clouds.empty()) return std::nullopt;
-  const int* size = d_->window->GetSize();
-  const double x = pixel.x() * d_->dpr;
-  const double y = size[1] - 1 - pixel.y() * d_->dpr;
-  auto* picker = d_->pointPicker.Get();
-  picker->InitializePickList();
-  for (const auto& actor : d_->clouds) picker->AddPickList(actor);
-  if (picker->Pick(x, y, 0.0, d_->renderer) == 0 || picker->GetPointId() < 0) return std::nullopt;
-  PickHit hit;
-  hit.id = picker->GetPointId();
-  picker->GetPickPosition(hit.position.data());
-  return hit;
+    if (d_->clouds.empty()) return std::nullopt;
+    const int* size = d_->window->GetSize();
+    const double x = pixel.x() * d_->dpr;
+    const double y = size[1] - 1 - pixel.y() * d_->dpr;
+    auto* picker = d_->pointPicker.Get();
+    picker->InitializePickList();
+    for (const auto& actor : d_->clouds) picker->AddPickList(actor);
+    if (picker->Pick(x, y, 0.0, d_->renderer) == 0 || picker->GetPointId() < 0) return std::nullopt;
+    PickHit hit;
+    hit.id = picker->GetPointId();
+    picker->GetPickPosition(hit.position.data());
+    return hit;
 }
 
 std::optional<PickHit> VtkViewport::pickFace(QPoint pixel) const {
-  if (d_->meshes.empty()) return std::nullopt;
-  const int* size = d_->window->GetSize();
-  auto [p1, p2] = pickRay(d_->renderer, pixel.x() * d_->dpr, size[1] - 1 - pixel.y() * d_->dpr);
-  std::optional<PickHit> best;
-  double bestT = std::numeric_limits<double>::infinity();
-  for (auto& mesh : d_->meshes) {
-    if (!mesh.actor->GetVisibility()) continue;
-    vtkPolyData* poly = meshOf(mesh.actor);
-    if (poly == nullptr || poly->GetNumberOfPolys() == 0) continue;
-    // (Re)build the search tree when the mesh's positions or triangles changed.
-    const vtkMTimeType t = geometryTime(poly);
-    if (t > mesh.builtAt || mesh.faces->GetPoints() != poly->GetPoints() ||
-        mesh.faces->GetPolys() != poly->GetPolys()) {
-      mesh.faces->Initialize();
-      mesh.faces->SetPoints(poly->GetPoints());
-      mesh.faces->SetPolys(poly->GetPolys());
-      mesh.locator->SetDataSet(mesh.faces);
-      mesh.locator->FreeSearchStructure();
-      mesh.locator->BuildLocator();
-      mesh.builtAt = geometryTime(poly);
+    if (d_->meshes.empty()) return std::nullopt;
+    const int* size = d_->window->GetSize();
+    auto [p1, p2] = pickRay(d_->renderer, pixel.x() * d_->dpr, size[1] - 1 - pixel.y() * d_->dpr);
+    std::optional<PickHit> best;
+    double bestT = std::numeric_limits<double>::infinity();
+    for (auto& mesh : d_->meshes) {
+        if (!mesh.actor->GetVisibility()) continue;
+        vtkPolyData* poly = meshOf(mesh.actor);
+        if (poly == nullptr || poly->GetNumberOfPolys() == 0) continue;
+        // (Re)build the search tree when the mesh's positions or triangles changed.
+        const vtkMTimeType t = geometryTime(poly);
+        if (t > mesh.builtAt || mesh.faces->GetPoints() != poly->GetPoints() || mesh.faces->GetPolys() != poly->GetPolys()) {
+            mesh.faces->Initialize();
+            mesh.faces->SetPoints(poly->GetPoints());
+            mesh.faces->SetPolys(poly->GetPolys());
+            mesh.locator->SetDataSet(mesh.faces);
+            mesh.locator->FreeSearchStructure();
+            mesh.locator->BuildLocator();
+            mesh.builtAt = geometryTime(poly);
+        }
+        // Actors are not transformed here: the ray is in the mesh's own coordinates.
+        double tHit = 0.0, x[3], pcoords[3];
+        int subId = 0;
+        vtkIdType cellId = -1;
+        if (mesh.locator->IntersectWithLine(p1.data(), p2.data(), 0.0, tHit, x, pcoords, subId, cellId) && cellId >= 0 &&
+            tHit < bestT) {
+            bestT = tHit;
+            best = PickHit{cellId, {x[0], x[1], x[2]}};
+        }
     }
-    // Actors are not transformed here: the ray is in the mesh's own coordinates.
-    double tHit = 0.0, x[3], pcoords[3];
-    int subId = 0;
-    vtkIdType cellId = -1;
-    if (mesh.locator->IntersectWithLine(p1.data(), p2.data(), 0.0, tHit, x, pcoords, subId, cellId) &&
-        cellId >= 0 && tHit < bestT) {
-      bestT = tHit;
-      best = PickHit{cellId, {x[0], x[1], x[2]}};
-    }
-  }
-  return best;
+    return best;
 }
 
 QImage VtkViewport::grab() { return grabFramebuffer(); }

@@ -44,86 +44,86 @@ enum class StandardView { Front, Back, Left, Right, Top, Bottom };
 
 // A pick: the id of the point or face (cell) under the cursor and where the ray met it.
 struct PickHit {
-  std::int64_t id = -1;
-  std::array<double, 3> position{};
+    std::int64_t id = -1;
+    std::array<double, 3> position{};
 };
 
 class VtkViewport : public QOpenGLWidget {
-  Q_OBJECT
+    Q_OBJECT
 
- public:
-  explicit VtkViewport(QWidget* parent = nullptr);
-  ~VtkViewport() override;
+public:
+    explicit VtkViewport(QWidget* parent = nullptr);
+    ~VtkViewport() override;
 
-  // Sets QSurfaceFormat's default to what VTK 9.1 needs; call in main() before QApplication.
-  static void setDefaultSurfaceFormat();
+    // Sets QSurfaceFormat's default to what VTK 9.1 needs; call in main() before QApplication.
+    static void setDefaultSurfaceFormat();
 
-  // Shows a cloud or a mesh. The viewport keeps a reference to the actor's VTK objects, so
-  // the C++ object may die first; remove() takes it out of the view. pickPoint considers the
-  // clouds added here, pickFace the meshes.
-  void add(PointStreamActor& cloud);
-  void add(MeshActor& mesh);
-  void remove(PointStreamActor& cloud);
-  void remove(MeshActor& mesh);
+    // Shows a cloud or a mesh. The viewport keeps a reference to the actor's VTK objects, so
+    // the C++ object may die first; remove() takes it out of the view. pickPoint considers the
+    // clouds added here, pickFace the meshes.
+    void add(PointStreamActor& cloud);
+    void add(MeshActor& mesh);
+    void remove(PointStreamActor& cloud);
+    void remove(MeshActor& mesh);
 
-  void setBackground(const QColor& colour);
+    void setBackground(const QColor& colour);
 
-  void setInteractionMode(InteractionMode mode);  // TopDown also turns the camera to Top
-  InteractionMode interactionMode() const noexcept;
+    void setInteractionMode(InteractionMode mode);  // TopDown also turns the camera to Top
+    InteractionMode interactionMode() const noexcept;
 
-  void setOrthographic(bool orthographic);
-  bool isOrthographic() const;
+    void setOrthographic(bool orthographic);
+    bool isOrthographic() const;
 
-  // Turns the camera to a standard view and fits everything visible into it.
-  void setStandardView(StandardView view);
-  // Fits everything visible (or the box xmin, xmax, ymin, ymax, zmin, zmax) into the view,
-  // keeping the direction of view.
-  void resetCamera();
-  void resetCamera(const std::array<double, 6>& bounds);
+    // Turns the camera to a standard view and fits everything visible into it.
+    void setStandardView(StandardView view);
+    // Fits everything visible (or the box xmin, xmax, ymin, ymax, zmin, zmax) into the view,
+    // keeping the direction of view.
+    void resetCamera();
+    void resetCamera(const std::array<double, 6>& bounds);
 
-  // Unit direction of projection (from the camera to its focal point) and the view-up vector.
-  std::array<double, 3> cameraDirection() const;
-  std::array<double, 3> cameraViewUp() const;
-  std::array<double, 3> cameraFocalPoint() const;
+    // Unit direction of projection (from the camera to its focal point) and the view-up vector.
+    std::array<double, 3> cameraDirection() const;
+    std::array<double, 3> cameraViewUp() const;
+    std::array<double, 3> cameraFocalPoint() const;
 
-  // The point of an added cloud, or the face of an added mesh, under a widget pixel (logical
-  // coordinates, origin top left); nothing over the background.
-  std::optional<PickHit> pickPoint(QPoint pixel) const;
-  std::optional<PickHit> pickFace(QPoint pixel) const;
+    // The point of an added cloud, or the face of an added mesh, under a widget pixel (logical
+    // coordinates, origin top left); nothing over the background.
+    std::optional<PickHit> pickPoint(QPoint pixel) const;
+    std::optional<PickHit> pickFace(QPoint pixel) const;
 
-  // Renders now and returns the frame (QOpenGLWidget::grabFramebuffer). Hides QWidget::grab,
-  // which returns a QPixmap of the widget.
-  QImage grab();
+    // Renders now and returns the frame (QOpenGLWidget::grabFramebuffer). Hides QWidget::grab,
+    // which returns a QPixmap of the widget.
+    QImage grab();
 
-  // Schedules a repaint (new data, a camera change made through renderer()).
-  void render();
+    // Schedules a repaint (new data, a camera change made through renderer()).
+    void render();
 
-  // For what this class does not wrap (e.g. a scale bar). Null never.
-  vtkRenderer* renderer() const noexcept;
-  vtkGenericOpenGLRenderWindow* renderWindow() const noexcept;
+    // For what this class does not wrap (e.g. a scale bar). Null never.
+    vtkRenderer* renderer() const noexcept;
+    vtkGenericOpenGLRenderWindow* renderWindow() const noexcept;
 
-  struct Impl;  // opaque: the VTK objects (viewport_impl.h)
+    struct Impl;  // opaque: the VTK objects (viewport_impl.h)
 
- signals:
-  void frameRendered();
+signals:
+    void frameRendered();
 
- protected:
-  void initializeGL() override;
-  void resizeGL(int w, int h) override;
-  void paintGL() override;
+protected:
+    void initializeGL() override;
+    void resizeGL(int w, int h) override;
+    void paintGL() override;
 
-  void mousePressEvent(QMouseEvent* event) override;
-  void mouseReleaseEvent(QMouseEvent* event) override;
-  void mouseMoveEvent(QMouseEvent* event) override;
-  void mouseDoubleClickEvent(QMouseEvent* event) override;
-  void wheelEvent(QWheelEvent* event) override;
-  void keyPressEvent(QKeyEvent* event) override;
-  void keyReleaseEvent(QKeyEvent* event) override;
-  void enterEvent(QEnterEvent* event) override;
-  void leaveEvent(QEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;
+    void keyPressEvent(QKeyEvent* event) override;
+    void keyReleaseEvent(QKeyEvent* event) override;
+    void enterEvent(QEnterEvent* event) override;
+    void leaveEvent(QEvent* event) override;
 
- private:
-  std::unique_ptr<Impl> d_;
+private:
+    std::unique_ptr<Impl> d_;
 };
 
 }  // namespace lithoscan::ui
