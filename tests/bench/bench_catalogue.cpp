@@ -52,8 +52,14 @@ IndexedMesh toolWithFaces(std::size_t faces) {
     return std::move(synth::makeStoneTool(o).mesh);
 }
 
+double mean(const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0 : s / static_cast<double>(v.size());
+}
+
 struct Figures {
-    double store = 0, load = 0, list = 0;
+    double store = 0, load = 0, list = 0, storeMean = 0, loadMean = 0;
     std::size_t listed = 0;
 };
 
@@ -95,6 +101,8 @@ Figures measure(const std::string& location, const TriMesh& mesh, const std::vec
     }
     f.store = median(store);
     f.load = median(load);
+    f.storeMean = mean(store);  // the mean carries the occasional WAL checkpoint the median may skip
+    f.loadMean = mean(load);
     f.list = median(list);
     return f;
 }
@@ -142,12 +150,13 @@ int main(int argc, char** argv) {
                 bench::withThousands(mesh.n_vertices()).c_str(), bench::withThousands(mesh.n_faces()).c_str());
 
     bench::Table table("Catalogue (median of 5; targets: store and load at most 0.2 s, list at most 50 ms)",
-                       {{"engine", true}, {"store mesh + labels", false}, {"vs 0.2 s", false}, {"load mesh + labels", false},
-                        {"vs 0.2 s", false}, {"list 10,000 with 2 filters", false}, {"vs 50 ms", false}, {"rows", false}});
+                       {{"engine", true}, {"store mesh + labels", false}, {"vs 0.2 s", false}, {"mean", false},
+                        {"load mesh + labels", false}, {"vs 0.2 s", false}, {"mean", false}, {"list 10,000 with 2 filters", false},
+                        {"vs 50 ms", false}, {"rows", false}});
     const auto row = [&](const std::string& engine, const Figures& f) {
-        table.addRow({engine, bench::seconds(f.store), bench::format("%.2f", f.store / 0.2), bench::seconds(f.load),
-                      bench::format("%.2f", f.load / 0.2), bench::format("%.1f ms", f.list * 1e3), bench::format("%.2f", f.list / 0.05),
-                      std::to_string(f.listed)});
+        table.addRow({engine, bench::seconds(f.store), bench::format("%.2f", f.store / 0.2), bench::seconds(f.storeMean),
+                      bench::seconds(f.load), bench::format("%.2f", f.load / 0.2), bench::seconds(f.loadMean),
+                      bench::format("%.1f ms", f.list * 1e3), bench::format("%.2f", f.list / 0.05), std::to_string(f.listed)});
     };
 
     const fs::path folder = fs::temp_directory_path() / "lithoscan-bench-catalogue";
