@@ -23,9 +23,10 @@
 
 #include "base/error.h"
 #include "cli/command.h"
-#include "cli/demo_gantry.h"
 #include "mesh/surface_distance.h"
+#include "pipeline/calibration_job.h"
 #include "pipeline/session_job.h"
+#include "pipeline/simulated_gantry.h"
 #include "processing/head_calibration.h"
 #include "synthetic/board_scene.h"
 #include "synthetic/scene_json.h"
@@ -45,11 +46,6 @@ struct DemoArgs {
     double speed = 100;
 };
 
-// The calibration artifact: spheres on stand-offs of different heights, so that the heads'
-// errors along z show, spread over the part of the board the spheres are scanned in.
-const std::vector<std::string> kSpheres = {"130,112", "200,160,30", "270,140", "160,205,20", "250,200"};
-constexpr acq::ScanRegion kSphereRegion{60, 80, 340, 240};
-
 std::string fixed(double v, int digits) {
     std::ostringstream s;
     s << std::fixed << std::setprecision(digits) << v;
@@ -61,31 +57,31 @@ std::vector<std::string> simArgs(const DemoArgs& a, std::vector<std::string> arg
     return args;
 }
 
+using pipeline::SimulatedGantry;
+
+// Prints a line per scanned line under `what`, and the total at the end.
+void scanWithLog(const SimulatedGantry& gantry, const acq::ScanRegion& region, double pitch, const fs::path& session,
+                 const std::string& what) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::cout << what << ": " << acq::planRaster(region, {.pitch = pitch}).describe() << "\n" << std::flush;
+    const PointCloud points = pipeline::scanOnGantry(gantry, region, pitch, session, [&](int done, int total) {
+        std::cout << "  line " << done << "/" << total << "\n" << std::flush;
+    });
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << what << ": " << points.size() << " points in " << fixed(s, 1) << " s -> " << session.string() << "\n";
+}
+
 // Step 1: scans the spheres, calibrates the heads and stores calibration.json in the session.
 fs::path calibrate(const DemoArgs& a) {
     const fs::path truthFile = fs::path(a.out) / "calibration-truth.json", session = fs::path(a.out) / "calibration-session";
-    std::vector<std::string> args = {"--artifacts", "0", "--truth", truthFile.string()};
-    for (const auto& s : kSpheres) args.insert(args.end(), {"--calibration-sphere", s});
     {
-        SimulatedGantry gantry(a.out, "calibration", simArgs(a, args));
-        scanOnGantry(gantry, kSphereRegion, a.pitch, session, "calibration scan (" + std::to_string(kSpheres.size()) + " spheres)");
+        SimulatedGantry gantry(a.out, "calibration", simArgs(a, pipeline::demoSphereArgs(truthFile)));
+        scanWithLog(gantry, pipeline::kDemoSphereRegion, a.pitch, session,
+                    "calibration scan (" + std::to_string(pipeline::kDemoSpheres.size()) + " spheres)");
     }
-    proc::SessionInfo info;
-    const proc::BoardSamples samples = proc::sessionSamples(session, &info);
-    const proc::CalibrationTarget target = proc::readCalibrationTarget(truthFile);
-    const proc::CalibrationResult r = proc::calibrateHeads(samples, info.factory(), target);
-    for (const auto& h : r.heads) {
-        std::cout << "  head " << headLetter(h.head) << ": ";
-        if (!h.ok) {
-            std::cout << "FAILED: " << h.message << "\n";
-            continue;
-        }
-        std::cout << h.spheres.size() << " spheres, residual " << fixed(h.rmsBefore, 3) << " -> " << fixed(h.rmsAfter, 4)
-                  << " mm rms; head corrected by " << fixed(h.originChange, 3) << " mm and " << fixed(h.rotationChangeDegrees, 3)
-                  << " deg\n";
-    }
+    const proc::CalibrationResult r = pipeline::calibrateSession(session, truthFile);
+    for (const auto& h : r.heads) std::cout << "  " << pipeline::describeHead(h) << "\n";
     if (!r.ok()) throw Error("the demo's head calibration failed (see above); nothing was processed");
-    proc::writeCalibration(session / proc::kCalibrationFile, r, target);
     std::cout << "calibration: " << fixed(r.seconds, 1) << " s -> " << (session / proc::kCalibrationFile).string() << "\n\n";
     return session / proc::kCalibrationFile;
 }
@@ -122,7 +118,7 @@ void runDemo(const DemoArgs& a) {
     const fs::path session = fs::path(a.out) / "board-session";
     {
         SimulatedGantry gantry(a.out, "board", simArgs(a, {"--scene", fs::absolute(scenePath).string()}));
-        scanOnGantry(gantry, regionAround(scene, 5), a.pitch, session, "board scan");
+        scanWithLog(gantry, pipeline::regionAround(scene, 5), a.pitch, session, "board scan");
     }
     fs::copy_file(calibration, session / proc::kCalibrationFile, fs::copy_options::overwrite_existing);
 

@@ -79,6 +79,7 @@ struct ScanSession::Impl {
     std::atomic<bool> pauseWanted{false};
     std::function<void(const SessionProgress&)> progressFn;
     std::function<void(const SessionFrame&)> frameFn;
+    std::function<void(const HelloReply&)> helloFn;
     std::function<void(std::string_view)> logFn;
     std::stop_token stop;
 
@@ -178,6 +179,7 @@ struct ScanSession::Impl {
                     if (parsedOk(h)) {
                         hello = std::get<HelloReply>(h);
                         haveHello = true;
+                        if (helloFn) helloFn(hello);
                     }
                 }
             } else if (e.type == JournalRecord::Profile && e.payload.size() > 4) {
@@ -277,6 +279,7 @@ struct ScanSession::Impl {
         if (!haveHello) {
             hello = sensors->hello();
             haveHello = true;
+            if (helloFn) helloFn(hello);
             std::string hex;
             char b[3];
             for (auto c : hello.encode()) {
@@ -539,6 +542,7 @@ ScanSession::~ScanSession() = default;
 
 void ScanSession::onProgress(std::function<void(const SessionProgress&)> f) { d_->progressFn = std::move(f); }
 void ScanSession::onFrame(std::function<void(const SessionFrame&)> f) { d_->frameFn = std::move(f); }
+void ScanSession::onHello(std::function<void(const HelloReply&)> f) { d_->helloFn = std::move(f); }
 void ScanSession::onLog(std::function<void(std::string_view)> f) { d_->logFn = std::move(f); }
 void ScanSession::pause() { d_->pauseWanted = true; }
 void ScanSession::resume() { d_->pauseWanted = false; }

@@ -79,6 +79,9 @@ public:
     void onProgress(std::function<void(const SessionProgress&)> f);
     void onFrame(std::function<void(const SessionFrame&)> f);
     void onLog(std::function<void(std::string_view)> f);
+    // The hub's HELLO (device, firmware, factory calibration), once it is known: from the hub,
+    // or from the journal of a resumed session. Before the first frame; on the run() thread.
+    void onHello(std::function<void(const HelloReply&)> f);
 
     // Runs the session to Done. Throws Error when it fails (state Failed) or Cancelled when
     // the stop token was triggered (the journal is kept: resume later).

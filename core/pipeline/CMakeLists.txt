@@ -1,7 +1,8 @@
 # The jobs that the CLI, the desktop application and the tests all start (DESIGN.md section 2):
-# a whole scan session through the board pipeline into files and a catalogue.
-add_library(lithoscan_pipeline session_job.cpp artifact_output.cpp)
+# a whole scan session through the board pipeline into files and a catalogue, the head
+# calibration, and the demo gantry (the simulator as a child process).
+add_library(lithoscan_pipeline session_job.cpp artifact_output.cpp calibration_job.cpp simulated_gantry.cpp)
 target_link_libraries(lithoscan_pipeline
-  PUBLIC lithoscan_processing lithoscan_catalogue nlohmann_json::nlohmann_json
+  PUBLIC lithoscan_processing lithoscan_catalogue lithoscan_acquisition lithoscan_synthetic nlohmann_json::nlohmann_json
   PRIVATE lithoscan_io)
 lithoscan_warnings(lithoscan_pipeline)

@@ -110,7 +110,8 @@ void storeInCatalogue(const CatalogueTarget& t, const proc::ArtifactOutput& a) {
     std::string pattern = t.inventoryPattern;
     if (const auto at = pattern.find("{session}"); at != std::string::npos)
         pattern.replace(at, 9, std::filesystem::absolute(t.session).lexically_normal().filename().string());
-    p.meta.inventory = cat::formatInventory(pattern, r.group);
+    const auto typed = t.inventories.find(r.group);
+    p.meta.inventory = typed != t.inventories.end() ? typed->second : cat::formatInventory(pattern, r.group);
     p.meta.collection = t.collection;
     p.mesh = &a.mesh;
     p.cloud = &a.merged;

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +25,7 @@ nlohmann::json stageSecondsJson(const proc::StageSeconds& s);
 // here, on the calling thread, as Qt SQL requires.
 struct CatalogueTarget {
     std::string location, inventoryPattern, collection;
+    std::map<int, std::string> inventories;  // typed by the curator, by group id; else the pattern's
     proc::GroupingOptions grouping;
     proc::PipelineOptions pipeline;
     std::filesystem::path session;

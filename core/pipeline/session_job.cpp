@@ -26,26 +26,24 @@ void writeJsonFile(const std::filesystem::path& p, const nlohmann::json& j) {
 }
 }  // namespace
 
-SessionProcessingResult processSession(const SessionProcessing& job, const Progress& progress) {
-    namespace fs = std::filesystem;
+SessionBoard readSessionBoard(const std::filesystem::path& session) {
+    SessionBoard b;
+    b.points = proc::sessionBoardPoints(session, {}, &b.info, &b.storedCalibration);
+    return b;
+}
+
+namespace {
+
+void makeOutputFolder(const std::filesystem::path& out) {
     std::error_code ec;
-    fs::create_directories(job.out, ec);
-    if (ec) throw IoError(job.out, "cannot create the output folder: " + ec.message());
-    const auto t0 = std::chrono::steady_clock::now();
-    proc::SessionInfo info;
-    bool stored = false;
-    progress.report(0.0, "reading the session");
-    const PointCloud board = proc::sessionBoardPoints(job.session, {}, &info, &stored);
-    progress.throwIfCancelled();
-    const double tPoints = since(t0);
-    if (job.onPoints) job.onPoints(info, board, stored);
+    std::filesystem::create_directories(out, ec);
+    if (ec) throw IoError(out, "cannot create the output folder: " + ec.message());
+}
 
-    progress.report(0.05, "grouping");
-    const proc::GroupingResult groups = proc::groupArtifacts(board, job.grouping);
-    progress.throwIfCancelled();
+SessionProcessingResult processGrouped(const SessionProcessing& job, const SessionBoard& b, const proc::GroupingResult& groups,
+                                       double tPoints, std::chrono::steady_clock::time_point t0, const Progress& progress) {
+    namespace fs = std::filesystem;
     writeJsonFile(job.out / "groups.json", groupingJson(groups));
-    if (job.onGroups) job.onGroups(groups);
-
     std::optional<CatalogueTarget> target;
     if (!job.catalogue.empty()) {
         // Made now if it is a new file, so that a wrong location fails before hours of work.
@@ -54,30 +52,31 @@ SessionProcessingResult processSession(const SessionProcessing& job, const Progr
         target.emplace();
         target->location = job.catalogue;
         target->inventoryPattern = job.inventoryPattern;
+        target->inventories = job.inventories;
         target->collection = job.collection;
         target->grouping = job.grouping;
         target->pipeline = job.pipeline;
         target->session = job.session;
-        target->device = info.hello.deviceId;
-        target->firmware = info.hello.firmware;
-        if (stored) {
+        target->device = b.info.hello.deviceId;
+        target->firmware = b.info.hello.firmware;
+        if (b.storedCalibration) {
             std::ifstream in(job.session / proc::kCalibrationFile);
             target->calibrationJson.assign(std::istreambuf_iterator<char>(in), {});
         }
     }
 
     SessionProcessingResult result;
-    result.report = proc::processGroups(board, groups, job.pipeline, [&](proc::ArtifactOutput& a) {
+    result.report = proc::processGroups(b.points, groups, job.pipeline, [&](proc::ArtifactOutput& a) {
         writeArtifact(job.out, a);
         if (target && a.record.ok) storeInCatalogue(*target, a);
         if (job.onArtifact) job.onArtifact(a);
     }, progress.sub(0.1, 1.0));
     const auto& rep = result.report;
     result.summary = {{"session", job.session.string()},
-                      {"calibration", stored ? "calibration.json" : "factory"},
-                      {"profiles", info.profiles},
-                      {"complete", info.complete},
-                      {"points", board.size()},
+                      {"calibration", b.storedCalibration ? "calibration.json" : "factory"},
+                      {"profiles", b.info.profiles},
+                      {"complete", b.info.complete},
+                      {"points", b.points.size()},
                       {"artifacts", rep.artifacts.size()},
                       {"failed", rep.failed},
                       {"seconds", {{"points", tPoints},
@@ -91,6 +90,30 @@ SessionProcessingResult processSession(const SessionProcessing& job, const Progr
     for (const auto& r : rep.artifacts) arts.push_back(artifactJson(r));
     result.summary["artifact_records"] = std::move(arts);
     return result;
+}
+
+}  // namespace
+
+SessionProcessingResult processSession(const SessionProcessing& job, const Progress& progress) {
+    makeOutputFolder(job.out);
+    const auto t0 = std::chrono::steady_clock::now();
+    progress.report(0.0, "reading the session");
+    const SessionBoard b = readSessionBoard(job.session);
+    progress.throwIfCancelled();
+    const double tPoints = since(t0);
+    if (job.onPoints) job.onPoints(b.info, b.points, b.storedCalibration);
+
+    progress.report(0.05, "grouping");
+    const proc::GroupingResult groups = proc::groupArtifacts(b.points, job.grouping);
+    progress.throwIfCancelled();
+    if (job.onGroups) job.onGroups(groups);
+    return processGrouped(job, b, groups, tPoints, t0, progress);
+}
+
+SessionProcessingResult processConfirmedGroups(const SessionProcessing& job, const SessionBoard& board,
+                                               const proc::GroupingResult& groups, const Progress& progress) {
+    makeOutputFolder(job.out);
+    return processGrouped(job, board, groups, 0.0, std::chrono::steady_clock::now(), progress);
 }
 
 }  // namespace lithoscan::pipeline

@@ -9,6 +9,8 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +28,8 @@ struct SessionProcessing {
     // When set, each artifact is also stored in this catalogue (made if it is a new file) under
     // the inventory number formatInventory(inventoryPattern, group id) gives, in `collection`.
     std::string catalogue, inventoryPattern = "{session}-{n:03}", collection;
+    // Inventory numbers the curator typed, by group id; they take the place of the pattern's.
+    std::map<int, std::string> inventories;
 
     // Each is called once, in this order, from the calling thread; onArtifact in group order
     // after the artifact's files are written.
@@ -42,8 +46,23 @@ struct SessionProcessingResult {
     nlohmann::json summary;  // what summary.json holds
 };
 
+// A session's points on the board (its stored calibration if it has one, else the hub's
+// factory one) and what the session says of itself. Throws IoError when it cannot be read.
+struct SessionBoard {
+    proc::SessionInfo info;
+    PointCloud points;
+    bool storedCalibration = false;
+};
+SessionBoard readSessionBoard(const std::filesystem::path& session);
+
+// The whole job: reads the session, groups its points (job.grouping) and processes every group.
 // Throws IoError when the output folder cannot be made or the session cannot be read.
 // Throws Cancelled after a cancel; the artifacts stored or written before it stay.
 SessionProcessingResult processSession(const SessionProcessing& job, const Progress& progress = {});
+
+// The same from a board already read and a grouping the curator confirmed (edited with
+// processing/group_edits.h); job.onPoints and job.onGroups are not called.
+SessionProcessingResult processConfirmedGroups(const SessionProcessing& job, const SessionBoard& board,
+                                               const proc::GroupingResult& groups, const Progress& progress = {});
 
 }  // namespace lithoscan::pipeline

@@ -9,6 +9,7 @@ add_library(lithoscan_processing
   sphere_fit.cpp
   head_calibration.cpp
   pipeline.cpp
+  group_edits.cpp
 )
 target_link_libraries(lithoscan_processing
   PUBLIC lithoscan_repair lithoscan_reconstruction lithoscan_acquisition lithoscan_geometry

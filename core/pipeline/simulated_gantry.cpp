@@ -1,16 +1,13 @@
-#include "cli/demo_gantry.h"
+#include "pipeline/simulated_gantry.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
-#include <iomanip>
-#include <iostream>
-#include <sstream>
 
 #include "acquisition/scan_session.h"
 #include "base/error.h"
 
-namespace lithoscan::cli {
+namespace lithoscan::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -29,8 +26,8 @@ fs::path findSimulator() {
 std::vector<std::string> SimulatedGantry::argv(std::vector<std::string> args, const fs::path& motion, const fs::path& sensors) {
     const fs::path sim = findSimulator();
     if (sim.empty())
-        throw Error("lithoscan-gantry-sim is neither next to lithoscan-cli nor named by LITHOSCAN_GANTRY_SIM: build it "
-                    "(make run builds both)");
+        throw Error("lithoscan-gantry-sim is neither next to this program nor named by LITHOSCAN_GANTRY_SIM: build it "
+                    "(make run builds it)");
     args.insert(args.begin(), {sim.string(), "--motion-link", motion.string(), "--sensors-link", sensors.string()});
     return args;
 }
@@ -44,8 +41,7 @@ SimulatedGantry::SimulatedGantry(const fs::path& workDir, const std::string& nam
 }
 
 PointCloud scanOnGantry(const SimulatedGantry& gantry, const acq::ScanRegion& region, double pitch, const fs::path& sessionDir,
-                        const std::string& what) {
-    const auto t0 = std::chrono::steady_clock::now();
+                        const std::function<void(int, int)>& onLine) {
     std::error_code ec;
     fs::remove_all(sessionDir, ec);
     acq::SessionOptions o;
@@ -55,22 +51,22 @@ PointCloud scanOnGantry(const SimulatedGantry& gantry, const acq::ScanRegion& re
     o.region = region;
     o.pitch = pitch;
     acq::ScanSession session(o);
-    std::cout << what << ": " << session.plan().describe() << "\n" << std::flush;
     int lastLine = -1;
     session.onProgress([&](const acq::SessionProgress& p) {
-        if (p.linesDone != lastLine) {
-            lastLine = p.linesDone;
-            std::cout << "  line " << p.linesDone << "/" << p.linesTotal << ", " << p.profiles << " profiles\n" << std::flush;
-        }
+        if (p.linesDone != lastLine && onLine) onLine(p.linesDone, p.linesTotal);
+        lastLine = p.linesDone;
     });
     session.run();
-    PointCloud points = session.points();
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::ostringstream line;  // not on std::cout: its format flags would leak into the demo's tables
-    line << what << ": " << session.plan().profilesExpected() << " profiles, " << points.size() << " points in " << std::fixed
-         << std::setprecision(1) << s << " s -> " << sessionDir.string() << "\n";
-    std::cout << line.str();
-    return points;
+    return session.points();
+}
+
+const std::vector<std::string> kDemoSpheres = {"130,112", "200,160,30", "270,140", "160,205,20", "250,200"};
+const acq::ScanRegion kDemoSphereRegion{60, 80, 340, 240};
+
+std::vector<std::string> demoSphereArgs(const fs::path& truthFile) {
+    std::vector<std::string> args = {"--artifacts", "0", "--truth", truthFile.string()};
+    for (const auto& s : kDemoSpheres) args.insert(args.end(), {"--calibration-sphere", s});
+    return args;
 }
 
 acq::ScanRegion regionAround(const synth::BoardScene& scene, double margin) {
@@ -86,4 +82,4 @@ acq::ScanRegion regionAround(const synth::BoardScene& scene, double margin) {
             std::min(scene.boardDepth, r.y1 + margin)};
 }
 
-}  // namespace lithoscan::cli
+}  // namespace lithoscan::pipeline
