@@ -1,3 +1,5 @@
 # Qt 6 widgets of the desktop application (DESIGN.md section 2): one folder per part, one
-# target per folder. The viewport comes first; pages and controllers build on it.
+# target per folder. viewport: the VTK view; controllers: the logic the pages show (no
+# widgets, tested with Qt Test); pages: one widget per step; main: the main window.
 add_subdirectory(viewport)
+add_subdirectory(controllers)

@@ -18,6 +18,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
+#include <vtkProp.h>
 
 #include "viewport/mesh_actor.h"
 #include "viewport/point_stream.h"
@@ -306,6 +307,34 @@ std::array<double, 3> VtkViewport::cameraFocalPoint() const {
     double f[3];
     d_->renderer->GetActiveCamera()->GetFocalPoint(f);
     return {f[0], f[1], f[2]};
+}
+
+std::optional<std::array<double, 3>> VtkViewport::groundPoint(QPoint pixel, double z) const {
+    const int* size = d_->window->GetSize();
+    auto [p1, p2] = pickRay(d_->renderer, pixel.x() * d_->dpr, size[1] - 1 - pixel.y() * d_->dpr);
+    const double dz = p2[2] - p1[2];
+    if (std::abs(dz) < 1e-12) return std::nullopt;
+    const double t = (z - p1[2]) / dz;
+    return std::array<double, 3>{p1[0] + t * (p2[0] - p1[0]), p1[1] + t * (p2[1] - p1[1]), z};
+}
+
+std::array<double, 3> VtkViewport::worldToWidget(const std::array<double, 3>& world) const {
+    const int* size = d_->window->GetSize();
+    d_->renderer->SetWorldPoint(world[0], world[1], world[2], 1.0);
+    d_->renderer->WorldToDisplay();
+    double dp[3];
+    d_->renderer->GetDisplayPoint(dp);
+    return {dp[0] / d_->dpr, (size[1] - 1 - dp[1]) / d_->dpr, dp[2]};
+}
+
+void VtkViewport::addProp(vtkProp* prop) {
+    d_->renderer->AddViewProp(prop);
+    render();
+}
+
+void VtkViewport::removeProp(vtkProp* prop) {
+    d_->renderer->RemoveViewProp(prop);
+    render();
 }
 
 std::optional<PickHit> VtkViewport::pickPoint(QPoint pixel) const {

@@ -27,6 +27,7 @@
 #include <QOpenGLWidget>
 #include <QPoint>
 
+class vtkProp;
 class vtkRenderer;
 class vtkGenericOpenGLRenderWindow;
 
@@ -90,6 +91,17 @@ public:
     // coordinates, origin top left); nothing over the background.
     std::optional<PickHit> pickPoint(QPoint pixel) const;
     std::optional<PickHit> pickFace(QPoint pixel) const;
+
+    // Where the ray through a widget pixel meets the plane z = `z` (the glass board is z = 0),
+    // for the lasso on the board; nothing when the ray runs parallel to it.
+    std::optional<std::array<double, 3>> groundPoint(QPoint pixel, double z = 0) const;
+    // A world point's widget pixel (logical coordinates, origin top left) and its depth (0..1),
+    // for the annotation lasso.
+    std::array<double, 3> worldToWidget(const std::array<double, 3>& world) const;
+
+    // Adds or removes any VTK prop (an overlay of outlines and numbers, a scale bar).
+    void addProp(vtkProp* prop);
+    void removeProp(vtkProp* prop);
 
     // Renders now and returns the frame (QOpenGLWidget::grabFramebuffer). Hides QWidget::grab,
     // which returns a QPixmap of the widget.

@@ -1,0 +1,115 @@
+// ScanController: the scan session page's logic (issue 15, "Scan session"; seed paper section
+// II: the four heads on an arm that moves over the glass board). It drives core's ScanSession
+// (connect, home, scan with the journal, reconnect on a lost link) and the calibration job in a
+// worker thread, and hands the GUI thread what it shows:
+//   - the heads' points, converted from profiles in the worker and taken in blocks by a timer
+//     (never a signal per profile: the UI thread must not stall, at a million points a second);
+//   - state changes, progress with the time left, log lines in plain words;
+//   - a problem (an unplugged cable, a device alarm) with what to do about it.
+// With "Demo gantry" it lays the demo board and runs lithoscan-gantry-sim in the background
+// (core/pipeline/simulated_gantry.h): the calibration spheres for Calibrate, the board for Scan.
+// Sessions live in `workFolder/sessions`; an unfinished one resumes from its journal.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <QObject>
+#include <QString>
+#include <QStringList>
+#include <QTimer>
+#include <QVector>
+
+#include "acquisition/scan_plan.h"
+
+namespace lithoscan::ui {
+
+struct ScanSettings {
+    bool demoGantry = true;
+    QString motionPort, sensorsPort;   // real gantry
+    QString calibrationTarget;         // real gantry: the calibration artifact's spheres (JSON)
+    QString workFolder;                // sessions, the demo board, the simulator's logs
+    acq::ScanRegion region{0, 0, 1050, 550};
+    double pitch = 0.5;                // mm
+    // The demo board.
+    int demoArtifacts = 6;
+    quint64 demoSeed = 1;
+    double demoSpeed = 100;            // times a real gantry's speed
+};
+
+class ScanController : public QObject {
+    Q_OBJECT
+
+public:
+    enum class State { Disconnected, Connected, Calibrating, Scanning, Paused, Stopped, Done, Failed };
+    Q_ENUM(State)
+
+    explicit ScanController(QObject* parent = nullptr);
+    ~ScanController() override;  // stops a running job and waits for it
+
+    void setSettings(const ScanSettings& settings);
+    const ScanSettings& settings() const noexcept { return settings_; }
+    State state() const noexcept { return state_; }
+    bool busy() const noexcept;  // a job runs in the worker
+    bool calibrated() const noexcept { return !calibrationFile_.isEmpty(); }
+
+    QString sessionFolder() const { return sessionFolder_; }       // the last board session
+    QString calibrationFile() const { return calibrationFile_; }   // calibration.json in use
+    QString demoScene() const { return demoScene_; }               // scene.json of the demo board
+    // The demo board's region with a margin (the whole board for a real gantry).
+    acq::ScanRegion suggestedRegion() const;
+    std::size_t pointsTaken() const noexcept { return pointsTaken_; }
+
+    // Unfinished sessions in workFolder/sessions (newest first), for "resume at the next start".
+    static QStringList unfinishedSessions(const QString& workFolder);
+    static QString stateName(State s);
+
+public slots:
+    void connectGantry();
+    void disconnectGantry();
+    void calibrate();
+    void startScan();
+    void resumeSession(const QString& folder);
+    void pause();
+    void resume();
+    void stop();
+
+signals:
+    void stateChanged(lithoscan::ui::ScanController::State state);
+    void progressChanged(double fraction, double secondsLeft, const QString& message);
+    // Points of one head (0-3: A-D), x y z per point, board frame (mm).
+    void pointsArrived(int head, const QVector<float>& xyz);
+    void scanStarted();  // clear the old points
+    void logMessage(const QString& line);
+    void calibrationFinished(bool ok, const QStringList& lines);
+    void scanFinished(const QString& sessionFolder);
+    void problem(const QString& message, const QString& whatToDo);
+
+private:
+    struct Worker;
+    void run(const QString& what, std::function<void(std::stop_token)> job);
+    void setState(State s);
+    void post(std::function<void()> f);  // runs f on the GUI thread
+    void flushPoints();
+    void scanJob(const QString& folder, bool resume, bool liveCalibrated, std::stop_token stop);
+    void boardScan(const QString& folder, bool resume, std::stop_token stop);
+
+    ScanSettings settings_;
+    ScanSettings settingsForJob_;  // what the running job uses (its ports, its region)
+    State state_ = State::Disconnected;
+    QString sessionFolder_, calibrationFile_, demoScene_;
+    acq::ScanRegion demoRegion_{0, 0, 1050, 550};
+    std::shared_ptr<Worker> worker_;
+    std::jthread thread_;
+    std::mutex pointsMutex_;
+    std::array<std::vector<float>, 4> pending_;
+    std::size_t pointsTaken_ = 0;
+    QTimer flushTimer_;
+};
+
+}  // namespace lithoscan::ui
