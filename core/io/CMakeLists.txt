@@ -17,6 +17,7 @@ add_library(lithoscan_io
   memory_hint.cpp
   pcd_io.cpp
   om_check.cpp
+  om_fast.cpp
   om_io.cpp)
 target_link_libraries(lithoscan_io PUBLIC lithoscan_mesh)
 lithoscan_warnings(lithoscan_io)

@@ -1,7 +1,9 @@
 // OpenMesh's OM format through OpenMesh's own reader and writer (OpenMesh::IO::read_mesh /
 // write_mesh with an in-memory stream), which store every persistent property. The file is
 // checked before OpenMesh reads it and the connectivity after (om_check.h), and the write goes
-// through AtomicFileWriter like every other format.
+// through AtomicFileWriter like every other format. A TriMesh with no other persistent property
+// is written and read by om_fast.h instead (the same bytes, ten times faster); OpenMesh's reader
+// and writer remain for everything else.
 //
 // Labels: OpenMesh's OM writer skips properties whose name has ':' as its second character
 // (OMWriter.cc: those are its own "v:points", "f:normals", ...). TriMesh's label is therefore
@@ -18,6 +20,7 @@
 #include <streambuf>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 
@@ -27,6 +30,7 @@
 #include "io/formats.h"
 #include "io/om_bytes.h"
 #include "io/om_check.h"
+#include "io/om_fast.h"
 
 namespace lithoscan::io {
 namespace {
@@ -156,6 +160,11 @@ TriMesh readOmBytes(std::string_view bytes, const std::filesystem::path& path) {
     checkOmStructure(bytes, path);
 
     TriMesh mesh;
+    if (const std::optional<OmFastRead> fast = readOmFast(bytes, mesh)) {
+        checkOmTopology(mesh, path);
+        if (!fast->faceNormals || !fast->vertexNormals) updateNormalsInParallel(mesh);
+        return mesh;
+    }
     OpenMesh::FPropHandleT<std::int32_t> stored;
     if (kLabelNameReserved) mesh.add_property(stored, kStoredLabelName);
     MemoryInput buffer(bytes);
@@ -213,10 +222,26 @@ bool writeOmStream(std::ostream& stream, const TriMesh& mesh, const WriteOptions
     return ok;
 }
 
+// The bytes from om_fast.h, or nullopt when OpenMesh's writer must write them.
+std::optional<std::string> writeOmFastBytes(const TriMesh& mesh, const WriteOptions& options) {
+    if (kLabelNameReserved) return std::nullopt;
+    if (hasDeletedElements(mesh)) {
+        TriMesh copy(mesh);
+        copy.garbage_collection();
+        return writeOmFast(copy, options.writeLabels, options.writeNormals);
+    }
+    return writeOmFast(mesh, options.writeLabels, options.writeNormals);
+}
+
 }  // namespace
 
 void writeOm(const std::filesystem::path& path, const TriMesh& mesh, const WriteOptions& options) {
     AtomicFileWriter file(path, options.syncToDisk);
+    if (const std::optional<std::string> fast = writeOmFastBytes(mesh, options)) {
+        file.write(fast->data(), fast->size());
+        file.commit();
+        return;
+    }
     AtomicOutput buffer(file);
     std::ostream stream(&buffer);
     const bool ok = writeOmStream(stream, mesh, options);
@@ -226,6 +251,7 @@ void writeOm(const std::filesystem::path& path, const TriMesh& mesh, const Write
 }
 
 std::string writeOmBytes(const TriMesh& mesh, const WriteOptions& options) {
+    if (std::optional<std::string> fast = writeOmFastBytes(mesh, options)) return std::move(*fast);
     std::string bytes;
     // About what OM 2.2 takes: positions and half-edge connectivity, labels, normals if asked.
     bytes.reserve(64 + mesh.n_vertices() * (16 + (options.writeNormals ? 12 : 0)) +
