@@ -16,6 +16,8 @@ packages=(
   libqt6sql6-sqlite libqt6sql6-psql libvtk9-dev libgl1-mesa-dri
   # the catalogue: glTF writing; a PostgreSQL server that the tests start and stop themselves
   libtinygltf-dev postgresql-15
+  # libpq for the blobs in binary (core/catalogue/pg_binary.h)
+  libpq-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth
   # an independent reader of the exported meshes (OBJ, STL, OFF, PLY, glTF) for the tests

@@ -8,6 +8,7 @@
 #include <QSqlQuery>
 
 #include "catalogue/blob_codec.h"
+#include "catalogue/pg_binary.h"
 #include "catalogue/catalogue_impl.h"
 
 namespace lithoscan::cat {
@@ -79,13 +80,18 @@ AnnotationVersionInfo Catalogue::saveAnnotations(std::int64_t artifactId, const 
                            std::to_string(basedOnVersion) + "): nothing was saved; reload it and apply your edits again");
         }
         const QString now = db::nowUtc();
-        const std::int64_t versionId =
-            c.scalar("INSERT INTO annotation_versions (set_id, version, mesh_id, faces, labelled, labels, author, created, note) "
-                     "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id",
-                     {setId, latest + 1, id64(meshId), QVariant::fromValue<qlonglong>(faces), QVariant::fromValue<qlonglong>(labelled), labels,
-                      qstr(impl_->user), now, qstr(note)},
-                     "saving annotation set " + set.name)
-                .toLongLong();
+        const std::string insertSql =
+            "INSERT INTO annotation_versions (set_id, version, mesh_id, faces, labelled, labels, author, created, note) "
+            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id";
+        const QVariantList insertValues{setId, latest + 1, id64(meshId), QVariant::fromValue<qlonglong>(faces),
+                                        QVariant::fromValue<qlonglong>(labelled), labels, qstr(impl_->user), now, qstr(note)};
+        const std::string what = "saving annotation set " + set.name;
+        std::int64_t versionId = 0;
+        if (c.engine() == db::Engine::Postgres) {
+            versionId = db::execBinary(c, insertSql, insertValues, what).integer(0, 0);  // the labels in binary (pg_binary.h)
+        } else {
+            versionId = c.scalar(insertSql, insertValues, what).toLongLong();
+        }
         for (const LabelDef& d : set.legend) {
             c.run("INSERT INTO annotation_labels (version_id, value, class_key, scar_number, removal_order, colour, name) "
                   "VALUES (?, ?, ?, ?, ?, ?, ?)",
@@ -131,17 +137,38 @@ AnnotationSet Catalogue::loadAnnotations(std::int64_t artifactId, const std::str
     } else {
         sql += " ORDER BY v.version DESC LIMIT 1";
     }
-    QSqlQuery q = c.run(sql, values, "loading annotation set " + set);
-    if (!q.next()) {
+    const std::string what = "loading annotation set " + set;
+    std::int64_t versionId = 0, faces = 0, number = 0;
+    db::PgBinaryResult binary;  // PostgreSQL: the labels in binary (pg_binary.h)
+    QByteArray labels;
+    bool found = false;
+    if (c.engine() == db::Engine::Postgres) {
+        binary = db::execBinary(c, sql, values, what);
+        if ((found = binary.rows() > 0)) {
+            versionId = binary.integer(0, 0);
+            number = binary.integer(0, 1);
+            faces = binary.integer(0, 2);
+            const std::string_view bytes = binary.bytes(0, 3);
+            labels = QByteArray::fromRawData(bytes.data(), static_cast<qsizetype>(bytes.size()));
+        }
+    } else {
+        QSqlQuery q = c.run(sql, values, what);
+        if ((found = q.next())) {
+            versionId = q.value(0).toLongLong();
+            number = q.value(1).toInt();
+            faces = q.value(2).toLongLong();
+            labels = q.value(3).toByteArray();
+        }
+    }
+    if (!found) {
         impl_->requireArtifact(artifactId);
         throw NotFound(impl_->describe(artifactId) + " has no annotation set " + set +
                        (version ? " version " + std::to_string(*version) : std::string()));
     }
-    const std::int64_t versionId = q.value(0).toLongLong();
     AnnotationSet out;
     out.name = set;
-    out.faceLabels = blob::decodeLabels(q.value(3).toByteArray(), static_cast<std::size_t>(q.value(2).toLongLong()),
-                                        "annotation set " + set + " version " + std::to_string(q.value(1).toInt()) + " of " +
+    out.faceLabels = blob::decodeLabels(labels, static_cast<std::size_t>(faces),
+                                        "annotation set " + set + " version " + std::to_string(number) + " of " +
                                             impl_->describe(artifactId));
     QSqlQuery l = c.run("SELECT value, class_key, scar_number, removal_order, colour, name FROM annotation_labels WHERE version_id = ? "
                         "ORDER BY value",

@@ -8,6 +8,7 @@
 #include <QSqlQuery>
 
 #include "catalogue/blob_codec.h"
+#include "catalogue/pg_binary.h"
 #include "catalogue/catalogue_impl.h"
 #include "io/om_bytes.h"
 
@@ -110,21 +111,25 @@ MeshInfo Catalogue::storeMesh(std::int64_t artifactId, const TriMesh& mesh, cons
                                      "numbering the mesh version").toInt() + 1;
         c.run("UPDATE meshes SET is_current = 0 WHERE artifact_id = ? AND is_current = 1", {id64(artifactId)}, "storing a mesh");
         const QString now = db::nowUtc();
-        QSqlQuery insert = c.prepare(
+        const std::string sql =
             "INSERT INTO meshes (artifact_id, version, is_current, vertices, faces, min_x, min_y, min_z, max_x, max_y, max_z, "
             "area, volume, source, created, author, om_bytes, om) VALUES (?, ?, 1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
-            "RETURNING id");
-        for (const QVariant& v : QVariantList{id64(artifactId), version, QVariant::fromValue<qlonglong>(mesh.n_vertices()),
-                                              QVariant::fromValue<qlonglong>(mesh.n_faces()), figures.bounds.min[0],
-                                              figures.bounds.min[1], figures.bounds.min[2], figures.bounds.max[0],
-                                              figures.bounds.max[1], figures.bounds.max[2], figures.area,
-                                              figures.volume ? QVariant(*figures.volume) : QVariant(QMetaType(QMetaType::Double)),
-                                              qstr(source), now, qstr(impl_->user), QVariant::fromValue<qlonglong>(om.size())})
-            insert.addBindValue(v);
-        insert.addBindValue(QByteArray::fromRawData(om.data(), static_cast<qsizetype>(om.size())));
-        c.exec(insert, "storing the mesh of " + impl_->describe(artifactId));
-        insert.next();
-        info.id = insert.value(0).toLongLong();
+            "RETURNING id";
+        QVariantList values{id64(artifactId), version, QVariant::fromValue<qlonglong>(mesh.n_vertices()),
+                            QVariant::fromValue<qlonglong>(mesh.n_faces()), figures.bounds.min[0],
+                            figures.bounds.min[1], figures.bounds.min[2], figures.bounds.max[0],
+                            figures.bounds.max[1], figures.bounds.max[2], figures.area,
+                            figures.volume ? QVariant(*figures.volume) : QVariant(QMetaType(QMetaType::Double)),
+                            qstr(source), now, qstr(impl_->user), QVariant::fromValue<qlonglong>(om.size()),
+                            QByteArray::fromRawData(om.data(), static_cast<qsizetype>(om.size()))};
+        const std::string what = "storing the mesh of " + impl_->describe(artifactId);
+        if (c.engine() == db::Engine::Postgres) {
+            info.id = db::execBinary(c, sql, values, what).integer(0, 0);  // the blob in binary (pg_binary.h)
+        } else {
+            QSqlQuery insert = c.run(sql, values, what);
+            insert.next();
+            info.id = insert.value(0).toLongLong();
+        }
         info.version = version;
         info.current = true;
         info.vertices = mesh.n_vertices();
@@ -151,21 +156,37 @@ std::vector<MeshInfo> Catalogue::meshVersions(std::int64_t artifactId) {
 
 TriMesh Catalogue::loadMesh(std::int64_t artifactId, std::optional<int> version) {
     const auto [meshId, v] = impl_->meshRow(artifactId, version);
-    QSqlQuery q = impl_->c.run("SELECT om, faces, vertices FROM meshes WHERE id = ?", {id64(meshId)}, "loading a mesh");
-    if (!q.next()) throw NotFound("mesh " + std::to_string(meshId) + " vanished while it was read");
-    const QByteArray bytes = q.value(0).toByteArray();
     const std::string what = "mesh version " + std::to_string(v) + " of " + impl_->describe(artifactId);
+    const std::string sql = "SELECT om, faces, vertices FROM meshes WHERE id = ?";
+    // PostgreSQL: the blob in binary, read where libpq received it; SQLite: Qt's copy of it.
+    db::PgBinaryResult binary;
+    QByteArray copy;
+    std::string_view bytes;
+    std::int64_t faces = 0, vertices = 0;
+    if (impl_->c.engine() == db::Engine::Postgres) {
+        binary = db::execBinary(impl_->c, sql, {id64(meshId)}, "loading a mesh");
+        if (binary.rows() == 0) throw NotFound("mesh " + std::to_string(meshId) + " vanished while it was read");
+        bytes = binary.bytes(0, 0);
+        faces = binary.integer(0, 1);
+        vertices = binary.integer(0, 2);
+    } else {
+        QSqlQuery q = impl_->c.run(sql, {id64(meshId)}, "loading a mesh");
+        if (!q.next()) throw NotFound("mesh " + std::to_string(meshId) + " vanished while it was read");
+        copy = q.value(0).toByteArray();
+        bytes = std::string_view(copy.constData(), static_cast<std::size_t>(copy.size()));
+        faces = q.value(1).toLongLong();
+        vertices = q.value(2).toLongLong();
+    }
     TriMesh mesh;
     try {
-        mesh = io::readOmBytes(std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())), what);
+        mesh = io::readOmBytes(bytes, what);
     } catch (const IoError& e) {
         throw CatalogueError("the stored " + what + " is damaged (" + e.message() + "); an earlier version may still load");
     }
-    if (mesh.n_faces() != static_cast<std::size_t>(q.value(1).toLongLong()) ||
-        mesh.n_vertices() != static_cast<std::size_t>(q.value(2).toLongLong())) {
+    if (mesh.n_faces() != static_cast<std::size_t>(faces) || mesh.n_vertices() != static_cast<std::size_t>(vertices)) {
         throw CatalogueError("the stored " + what + " is damaged: it holds " + std::to_string(mesh.n_faces()) + " faces and " +
-                             std::to_string(mesh.n_vertices()) + " vertices, the catalogue recorded " +
-                             std::to_string(q.value(1).toLongLong()) + " and " + std::to_string(q.value(2).toLongLong()));
+                             std::to_string(mesh.n_vertices()) + " vertices, the catalogue recorded " + std::to_string(faces) +
+                             " and " + std::to_string(vertices));
     }
     return mesh;
 }

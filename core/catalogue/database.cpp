@@ -227,8 +227,10 @@ void Connection::rollback() noexcept {
 }
 
 void Connection::fail(const QSqlError& error, const std::string& what) const {
-    const std::string code = error.nativeErrorCode().toStdString();
-    const std::string text = error.text().trimmed().toStdString();
+    failNative(error.nativeErrorCode().toStdString(), error.text().trimmed().toStdString(), what);
+}
+
+void Connection::failNative(const std::string& code, const std::string& text, const std::string& what) const {
     const std::string prefix = what + " in " + where_.display + ": ";
     if (where_.engine == Engine::Sqlite) {
         // SQLite's primary result codes (https://sqlite.org/rescode.html); extended codes keep

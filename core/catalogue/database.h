@@ -67,9 +67,14 @@ public:
     // Refuses a write on a read-only catalogue with a clear message.
     void requireWritable(const std::string& what) const;
 
+    // The statement with this engine's dialect words.
+    std::string translate(const std::string& sql) const;
+    // Throws the catalogue error for an engine's native error code (SQLite result code or
+    // SQLSTATE) and message, as for Qt's errors; for statements that bypass Qt (pg_binary.h).
+    [[noreturn]] void failNative(const std::string& code, const std::string& text, const std::string& what) const;
+
 private:
     [[noreturn]] void fail(const QSqlError& error, const std::string& what) const;
-    std::string translate(const std::string& sql) const;
 
     Location where_;
     QString name_;
