@@ -4,6 +4,8 @@
 #include "catalogue/schema.h"
 
 #include <array>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <QSqlDatabase>
@@ -92,8 +94,21 @@ const std::vector<std::string> kVersion1 = {
     "CREATE INDEX history_artifact ON history (artifact_id, id)",
 };
 
+// A statement marked {postgres} runs on PostgreSQL only (SQLite has nothing to change).
+constexpr std::string_view kPostgresOnly = "{postgres} ";
+
+// Version 2 (issue 14, speed): PostgreSQL keeps the blobs out of line without trying to compress
+// them (STORAGE EXTERNAL; the default EXTENDED runs pglz over every 16 MB mesh, which gains
+// nothing on float positions and half-edge indices). Changes only how new rows are stored;
+// existing rows stay readable as they are.
+const std::vector<std::string> kVersion2 = {
+    "{postgres} ALTER TABLE meshes ALTER COLUMN om SET STORAGE EXTERNAL",
+    "{postgres} ALTER TABLE annotation_versions ALTER COLUMN labels SET STORAGE EXTERNAL",
+    "{postgres} ALTER TABLE clouds ALTER COLUMN data SET STORAGE EXTERNAL",
+};
+
 // migrations[N - 1] takes a catalogue to version N (the first one makes it from nothing).
-const std::vector<const std::vector<std::string>*> kMigrations = {&kVersion1};
+const std::vector<const std::vector<std::string>*> kMigrations = {&kVersion1, &kVersion2};
 
 void seedLabelClasses(db::Connection& c) {
     constexpr std::array classes{LabelClass::None,    LabelClass::FlakeScar,  LabelClass::Ridge,
@@ -114,8 +129,12 @@ void setInfo(db::Connection& c, const std::string& key, const QString& value) {
 }
 
 void applyMigration(db::Connection& c, int toVersion) {
-    for (const std::string& sql : *kMigrations.at(static_cast<std::size_t>(toVersion - 1)))
-        c.execDirect(sql, "upgrading the catalogue to schema version " + std::to_string(toVersion));
+    for (const std::string& sql : *kMigrations.at(static_cast<std::size_t>(toVersion - 1))) {
+        const bool postgresOnly = sql.rfind(kPostgresOnly, 0) == 0;
+        if (postgresOnly && c.engine() != db::Engine::Postgres) continue;
+        c.execDirect(postgresOnly ? sql.substr(kPostgresOnly.size()) : sql,
+                     "upgrading the catalogue to schema version " + std::to_string(toVersion));
+    }
     if (toVersion == 1) seedLabelClasses(c);
     setInfo(c, "schema_version", QString::number(toVersion));
 }

@@ -288,6 +288,44 @@ TEST_P(CatalogueTest, EveryEarlierSchemaVersionUpgradesInPlace) {
     }
 }
 
+// Schema version 2: PostgreSQL stores the blobs uncompressed out of line (STORAGE EXTERNAL); a
+// version-1 catalogue is upgraded in place and then stores and loads meshes as before.
+TEST_P(CatalogueTest, AVersion1CatalogueUpgradesToUncompressedBlobStorage) {
+    ScratchDir d;
+    std::optional<FreshPostgresDatabase> pg;
+    const std::string where = postgres() ? (pg.emplace(), pg->url()) : (d / "v1.lithocat").string();
+    const TriMesh mesh = toTriMesh(labelledTool());
+    {
+        cat::OpenOptions o;
+        db::Connection conn(db::parseLocation(where), o, postgres());
+        schema::createAtVersion(conn, 1, "test");
+        conn.run("INSERT INTO collections (name) VALUES ('old')", {}, "test");
+    }
+    {
+        Catalogue c = Catalogue::open(where);  // upgrades it (SQLite has nothing to change)
+        EXPECT_EQ(c.info().schemaVersion, 2);
+    }
+    auto storage = [&](const char* table, const char* column) {
+        cat::OpenOptions o;
+        db::Connection conn(db::parseLocation(where), o, true);
+        return db::str(conn.scalar(std::string("SELECT attstorage FROM pg_attribute WHERE attrelid = '") + table +
+                                       "'::regclass AND attname = '" + column + "'",
+                                   {}, "test"));
+    };
+    if (postgres()) {
+        EXPECT_EQ(storage("meshes", "om"), "e");
+        EXPECT_EQ(storage("annotation_versions", "labels"), "e");
+        EXPECT_EQ(storage("clouds", "data"), "e");
+    }
+    Catalogue c = Catalogue::open(where);
+    const auto id = c.addArtifact(find("UP-1"));
+    c.storeMesh(id, mesh, "test");
+    const TriMesh back = c.loadMesh(id);
+    ASSERT_EQ(back.n_faces(), mesh.n_faces());
+    for (auto f : mesh.faces()) ASSERT_EQ(back.faceLabel(f), mesh.faceLabel(f));
+    EXPECT_TRUE(c.check().ok());
+}
+
 TEST_P(CatalogueTest, AReadOnlyCatalogueReadsAndRefusesWrites) {
     {
         Catalogue c = create();
