@@ -1,5 +1,6 @@
 # The two set-up commands of the README, and the steps they are made of.
-#   make run    installs what is missing, builds, and runs the main job (lithoscan-cli demo)
+#   make run    installs what is missing, builds, and opens the desktop app on the demo gantry
+#               (lithoscan --demo); without a display it says so and runs lithoscan-cli demo
 #   make test   installs what is missing, builds, and runs every test
 BUILD ?= build
 JOBS ?= $(shell nproc)
@@ -8,7 +9,12 @@ CMAKE_FLAGS ?=
 .PHONY: run test deps configure build bench clean
 
 run: build
-	$(BUILD)/bin/lithoscan-cli demo --out $(BUILD)/demo
+	@if [ -n "$$DISPLAY$$WAYLAND_DISPLAY" ]; then \
+	  $(BUILD)/bin/lithoscan --demo; \
+	else \
+	  echo "No display (DISPLAY is not set): running the headless lithoscan-cli demo instead of the desktop app."; \
+	  $(BUILD)/bin/lithoscan-cli demo --out $(BUILD)/demo; \
+	fi
 
 test: build
 	cd $(BUILD) && xvfb-run -a ctest --output-on-failure -j $(JOBS)

@@ -1,2 +1,5 @@
 add_subdirectory(cli)
 add_subdirectory(gantry-sim)
+if(LITHOSCAN_BUILD_UI)
+  add_subdirectory(lithoscan)
+endif()

@@ -3,3 +3,5 @@
 # widgets, tested with Qt Test); pages: one widget per step; main: the main window.
 add_subdirectory(viewport)
 add_subdirectory(controllers)
+add_subdirectory(pages)
+add_subdirectory(main)

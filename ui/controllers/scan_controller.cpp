@@ -194,6 +194,8 @@ void ScanController::calibrate() {
     const ScanSettings s = settings_;
     const QString folder = newSessionFolder(s.workFolder, QStringLiteral("calibration"));
     setState(State::Calibrating);
+    activeRegion_ = pipeline::kDemoSphereRegion;
+    pointsTaken_ = 0;
     emit scanStarted();
     run(tr("Calibrating: scanning the %1 calibration spheres...").arg(pipeline::kDemoSpheres.size()), [this, s, folder](std::stop_token stop) {
         try {
@@ -258,6 +260,7 @@ void ScanController::startScan() {
     settingsForJob_ = s;
     sessionFolder_ = folder;
     pointsTaken_ = 0;
+    activeRegion_ = s.region;
     emit scanStarted();
     setState(State::Scanning);
     run(tr("Scanning the board into %1...").arg(folder), [this, folder](std::stop_token stop) { boardScan(folder, false, stop); });
@@ -274,6 +277,7 @@ void ScanController::resumeSession(const QString& folder) {
     }
     settingsForJob_ = s;
     sessionFolder_ = folder;
+    activeRegion_ = s.region;
     emit scanStarted();
     setState(State::Scanning);
     run(tr("Resuming the session %1 from its journal...").arg(folder), [this, folder](std::stop_token stop) { boardScan(folder, true, stop); });
@@ -287,17 +291,20 @@ void ScanController::boardScan(const QString& folder, bool resume, std::stop_tok
         if (!calibration.isEmpty())
             fs::copy_file(toPath(calibration), toPath(folder) / proc::kCalibrationFile, fs::copy_options::overwrite_existing);
         post([this, folder] {
+            resumable_ = false;
             setState(State::Done);
             emit logMessage(tr("Scan done: %1 points in %2.").arg(pointsTaken_).arg(folder));
             emit scanFinished(folder);
         });
     } catch (const Cancelled&) {
         post([this] {
+            resumable_ = true;
             setState(State::Stopped);
             emit logMessage(tr("Scan stopped. The journal keeps every profile taken: Resume goes on from there."));
         });
     } catch (const Error& e) {
         post([this, m = std::string(e.what())] {
+            resumable_ = true;
             setState(State::Failed);
             emit logMessage(tr("The scan failed: %1").arg(QString::fromStdString(m)));
             emit problem(tr("The scan stopped: %1").arg(QString::fromStdString(m)), adviceFor(m));
@@ -376,9 +383,14 @@ void ScanController::pause() {
     }
 }
 
+void ScanController::resumeSessionLater(const QString& folder) {
+    sessionFolder_ = folder;
+    resumable_ = true;
+}
+
 void ScanController::resume() {
-    if (state_ == State::Stopped || state_ == State::Failed) {
-        if (!sessionFolder_.isEmpty()) resumeSession(sessionFolder_);
+    if (state_ == State::Stopped || state_ == State::Failed || (state_ == State::Connected && canResume())) {
+        if (canResume()) resumeSession(sessionFolder_);
         return;
     }
     std::lock_guard lock(worker_->mutex);

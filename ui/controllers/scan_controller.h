@@ -57,6 +57,7 @@ public:
     State state() const noexcept { return state_; }
     bool busy() const noexcept;  // a job runs in the worker
     bool calibrated() const noexcept { return !calibrationFile_.isEmpty(); }
+    bool canResume() const noexcept { return resumable_ && !sessionFolder_.isEmpty(); }
 
     QString sessionFolder() const { return sessionFolder_; }       // the last board session
     QString calibrationFile() const { return calibrationFile_; }   // calibration.json in use
@@ -64,6 +65,8 @@ public:
     // The demo board's region with a margin (the whole board for a real gantry).
     acq::ScanRegion suggestedRegion() const;
     std::size_t pointsTaken() const noexcept { return pointsTaken_; }
+    // The region the running (or last) scan covers: the spheres' while calibrating.
+    acq::ScanRegion activeRegion() const noexcept { return activeRegion_; }
 
     // Unfinished sessions in workFolder/sessions (newest first), for "resume at the next start".
     static QStringList unfinishedSessions(const QString& workFolder);
@@ -75,6 +78,8 @@ public slots:
     void calibrate();
     void startScan();
     void resumeSession(const QString& folder);
+    // Remembers an unfinished session to resume once the gantry is connected (Resume).
+    void resumeSessionLater(const QString& folder);
     void pause();
     void resume();
     void stop();
@@ -103,7 +108,9 @@ private:
     ScanSettings settingsForJob_;  // what the running job uses (its ports, its region)
     State state_ = State::Disconnected;
     QString sessionFolder_, calibrationFile_, demoScene_;
+    bool resumable_ = false;  // sessionFolder_ has a journal to go on from
     acq::ScanRegion demoRegion_{0, 0, 1050, 550};
+    acq::ScanRegion activeRegion_{0, 0, 1050, 550};
     std::shared_ptr<Worker> worker_;
     std::jthread thread_;
     std::mutex pointsMutex_;

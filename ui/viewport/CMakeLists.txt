@@ -3,14 +3,15 @@
 # built for Qt 5 in Debian 12 and must never be linked: Qt 5 and Qt 6 cannot share a process.
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
-             InteractionStyle)
+             InteractionStyle RenderingFreeType RenderingAnnotation)
 
 add_library(lithoscan_ui_viewport
   vtk_viewport.cpp
   viewport_events.cpp
   interaction_styles.cpp
   point_stream.cpp
-  mesh_actor.cpp)
+  mesh_actor.cpp
+  board_overlay.cpp)
 set_target_properties(lithoscan_ui_viewport PROPERTIES AUTOMOC ON)
 target_include_directories(lithoscan_ui_viewport PUBLIC ${CMAKE_SOURCE_DIR}/ui)
 target_link_libraries(lithoscan_ui_viewport
