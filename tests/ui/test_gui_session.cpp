@@ -7,6 +7,7 @@
 // expected colours present), and its screenshot is kept for docs/user-guide.md.
 #include <QAbstractItemModel>
 #include <QApplication>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
 #include <QImage>
@@ -14,6 +15,7 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTableView>
 #include <QTemporaryDir>
@@ -101,7 +103,9 @@ private slots:
         o.workFolder = dir_.filePath(QStringLiteral("work"));
         o.catalogue = dir_.filePath(QStringLiteral("test.lithocat"));
         o.demo = true;
-        o.demoArtifacts = 3;
+        // Three tools keep the test short; LITHOSCAN_GUI_ARTIFACTS=8 makes the user guide's screenshots.
+        const int artifacts = qEnvironmentVariableIsSet("LITHOSCAN_GUI_ARTIFACTS") ? qEnvironmentVariableIntValue("LITHOSCAN_GUI_ARTIFACTS") : 3;
+        o.demoArtifacts = artifacts;
         MainWindow w(o);
         w.resize(1400, 860);
         w.show();
@@ -124,7 +128,7 @@ private slots:
 
         // 2. Grouping: three groups, numbered and confirmed.
         QTRY_VERIFY_WITH_TIMEOUT(w.currentPage() == MainWindow::GroupingStep && w.grouping().rowCount() > 0, 400000);
-        QCOMPARE(w.grouping().rowCount(), 3);
+        QCOMPARE(w.grouping().rowCount(), artifacts);
         QTest::qWait(300);
         const QImage groupingFrame = w.page(MainWindow::GroupingStep)->findChild<VtkViewport*>()->grab();
         QVERIFY2(colourCount(groupingFrame) >= 4, "the grouping viewport is blank");
@@ -132,30 +136,37 @@ private slots:
         QTest::mouseClick(child<QPushButton>(w, "numberGroups"), Qt::LeftButton);
         QCOMPARE(w.grouping().inventory(0), QStringLiteral("GUI-001"));
         keep(w, "grouping");
+        QSignalSpy processed(&w.processing(), &ProcessingQueue::finished);
         QTest::mouseClick(child<QPushButton>(w, "confirmGroups"), Qt::LeftButton);
 
         // 3. Processing: every artifact stored.
         QCOMPARE(w.currentPage(), MainWindow::ProcessingStep);
         QTest::qWait(1500);
-        keep(w, "processing-running");
-        QTRY_VERIFY_WITH_TIMEOUT(!w.processing().running(), 400000);
+        keep(w, "processing");
+        QTRY_COMPARE_WITH_TIMEOUT(processed.count(), 1, 400000);
         for (int r = 0; r < w.processing().rowCount(); ++r)
             QVERIFY2(w.processing().rowState(r) == ProcessingQueue::RowState::Done, qPrintable(w.processing().rowMessage(r)));
-        keep(w, "processing");
 
         // 4. Catalogue: the rows with their thumbnails.
         w.showPage(MainWindow::CatalogueStep);
-        QTRY_COMPARE_WITH_TIMEOUT(w.catalogue().rowCount(), 3, 10000);
-        const int first = w.catalogue().rowOf(w.catalogue().catalogue()->findArtifact("GUI-001").value());
-        QVERIFY(first >= 0);
+        QTRY_COMPARE_WITH_TIMEOUT(w.catalogue().rowCount(), artifacts, 10000);
+        // The largest artifact: the most to look at and to paint on.
+        int first = 0;
+        for (int r = 0; r < w.catalogue().rowCount(); ++r)
+            if (w.catalogue().artifact(r).currentMesh->faces > w.catalogue().artifact(first).currentMesh->faces) first = r;
         const qint64 id = w.catalogue().artifact(first).id;
+        const QString inventory = QString::fromStdString(w.catalogue().artifact(first).meta.inventory);
         QTRY_VERIFY_WITH_TIMEOUT(!w.catalogue().thumbnail(id).isNull(), 60000);
         QVERIFY(colourCount(w.catalogue().thumbnail(id)) > 4);
-        child<QLineEdit>(w, "catalogueSearch")->setText(QStringLiteral("GUI-001"));
+        child<QLineEdit>(w, "catalogueSearch")->setText(QStringLiteral("GUI-00"));
+        QCOMPARE(child<QTableView>(w, "catalogueTable")->model()->rowCount(), std::min(artifacts, 9));
+        child<QLineEdit>(w, "catalogueSearch")->setText(inventory);
         QCOMPARE(child<QTableView>(w, "catalogueTable")->model()->rowCount(), 1);
-        QTest::qWait(200);
-        keep(w, "catalogue");
         child<QLineEdit>(w, "catalogueSearch")->clear();
+        QTest::qWait(200);
+        for (int r = 0; r < w.catalogue().rowCount(); ++r)  // every thumbnail, for the screenshot
+            QTRY_VERIFY_WITH_TIMEOUT(!w.catalogue().thumbnail(w.catalogue().artifact(r).id).isNull(), 60000);
+        keep(w, "catalogue");
 
         // 5. Inspection: open, look from the front, export.
         w.cataloguePage().selectArtifact(id);
@@ -168,7 +179,13 @@ private slots:
         QVERIFY2(colourCount(inspectFrame) > 8, "the inspection viewport is blank");
         QVERIFY2(countNear(inspectFrame, ui::Rgb{200, 190, 170}, 70) > 500, "no shaded stone in the inspection view");
         QTest::mouseClick(child<QPushButton>(w, "viewTop"), Qt::LeftButton);
+        QVERIFY(std::abs(w.inspection().viewport()->cameraDirection()[2] + 1.0) < 1e-6);  // looking down
+        QTest::mouseClick(child<QCheckBox>(w, "showPoints"), Qt::LeftButton);
         QTest::qWait(300);
+        QVERIFY2(countNear(w.inspection().viewport()->grab(), ui::Rgb{250, 250, 120}, 30) > 100, "the point cloud does not show");
+        QTest::mouseClick(child<QCheckBox>(w, "showPoints"), Qt::LeftButton);
+        w.inspection().showArtifact(id);  // back to the first, oblique view for the screenshot
+        QTest::qWait(1500);
         keep(w, "inspection");
         const QString glb = dir_.filePath(QStringLiteral("gui-001.glb"));
         QVERIFY(w.inspection().exportTo(glb));
@@ -205,7 +222,7 @@ private slots:
 
         // The results: catalogue rows, the annotation set, the labels in an exported PLY.
         cat::Catalogue c = cat::Catalogue::open(o.catalogue.toStdString());
-        QCOMPARE(c.list().size(), std::size_t{3});
+        QCOMPARE(c.list().size(), static_cast<std::size_t>(artifacts));
         const auto versions = c.annotationVersions(id, "scars");
         QVERIFY(!versions.empty());
         QCOMPARE(versions.back().labelledFaces, static_cast<std::size_t>(std::count_if(painted.begin(), painted.end(), [](std::int32_t v) { return v != 0; })));

@@ -26,6 +26,7 @@
 #include "controllers/mesh_arrays.h"
 #include "pages/artifact_view.h"
 #include "pages/colours.h"
+#include "pages/oblique_view.h"
 #include "viewport/mesh_actor.h"
 #include "viewport/vtk_viewport.h"
 
@@ -161,7 +162,7 @@ AnnotationPage::AnnotationPage(CatalogueModel& catalogue, QWidget* parent)
         doc_->setMesh(mesh->xyz, mesh->triangles, std::move(labels), std::move(legend));
         mesh_->setMesh(doc_->positions(), doc_->triangles(), {}, {});
         recolour();
-        view_->setStandardView(StandardView::Top);
+        obliqueView(*view_);
         emit shown(id);
     });
     connect(loader_, &ArtifactLoader::failed, this, [this](const QString& m) { emit logMessage(tr("Cannot annotate: %1").arg(m)); });

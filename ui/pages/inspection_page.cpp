@@ -26,6 +26,7 @@
 #include "controllers/mesh_arrays.h"
 #include "pages/artifact_view.h"
 #include "pages/colours.h"
+#include "pages/oblique_view.h"
 #include "viewport/mesh_actor.h"
 #include "viewport/point_stream.h"
 #include "viewport/vtk_viewport.h"
@@ -242,7 +243,7 @@ void InspectionPage::showMesh(std::shared_ptr<const MeshArrays> mesh) {
                    .arg(m.volume ? tr("%L1 mm³ (closed)").arg(*m.volume, 0, 'f', 0) : tr("none (the mesh is open)"));
     }
     figures_->setText(text);
-    view_->setStandardView(StandardView::Top);
+    obliqueView(*view_);
     emit shown(id_);
 }
 
