@@ -5,6 +5,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists_export.cmake)
 add_library(lithoscan_catalogue
   records.cpp
   database.cpp
+  wal_checkpointer.cpp
   pg_binary.cpp
   schema.cpp
   blob_codec.cpp

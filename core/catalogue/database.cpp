@@ -6,6 +6,7 @@
 // writer waits. PostgreSQL: Qt's QPSQL driver over libpq, a unix-socket folder or TCP, with a
 // connect timeout so that a server that is down is reported in seconds, not minutes.
 #include "catalogue/database.h"
+#include "catalogue/wal_checkpointer.h"
 
 #include <algorithm>
 #include <atomic>
@@ -137,6 +138,10 @@ Connection::Connection(const Location& where, const OpenOptions& options, bool m
         if (!readOnly_) {
             execDirect("PRAGMA journal_mode = WAL", "turning on the write-ahead log");
             execDirect("PRAGMA synchronous = FULL", "setting synchronous writes");
+            // The log is copied into the file by a thread of its own after each commit, not
+            // inside the commit (wal_checkpointer.h).
+            execDirect("PRAGMA wal_autocheckpoint = 0", "moving the checkpoint out of the commit");
+            checkpointer_ = std::make_unique<WalCheckpointer>(where_.path, options.busyTimeoutMs);
         }
     } else {
         execDirect("SET client_min_messages = WARNING", "quieting the server's notices");
@@ -148,6 +153,7 @@ Connection::Connection(const Location& where, const OpenOptions& options, bool m
 
 Connection::~Connection() {
     if (depth_ > 0) rollback();
+    checkpointer_.reset();  // the last checkpoint, before the connection closes
     {
         QSqlDatabase db = QSqlDatabase::database(name_, false);
         if (db.isValid()) db.close();
@@ -217,6 +223,11 @@ void Connection::commit(const std::string& what) {
         rollback();
         throw;
     }
+    if (checkpointer_) checkpointer_->request();
+}
+
+void Connection::drainCheckpoints() {
+    if (checkpointer_) checkpointer_->drain();
 }
 
 void Connection::rollback() noexcept {

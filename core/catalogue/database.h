@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include <QSqlDatabase>
@@ -15,6 +16,8 @@
 #include "catalogue/catalogue.h"
 
 namespace lithoscan::cat::db {
+
+class WalCheckpointer;
 
 enum class Engine { Sqlite, Postgres };
 
@@ -64,6 +67,10 @@ public:
     void rollback() noexcept;
     int depth() const noexcept { return depth_; }
 
+    // Waits until the background checkpoint has copied the log into the file (SQLite; nothing
+    // on PostgreSQL): before copying the file, and for tests.
+    void drainCheckpoints();
+
     // Refuses a write on a read-only catalogue with a clear message.
     void requireWritable(const std::string& what) const;
 
@@ -80,6 +87,7 @@ private:
     QString name_;
     bool readOnly_ = false;
     int depth_ = 0;
+    std::unique_ptr<WalCheckpointer> checkpointer_;  // SQLite, writable: the log copied in the background
 };
 
 // Current time as ISO 8601 UTC with milliseconds.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "catalogue/database.h"
 #include "catalogue/schema.h"
 #include "catalogue_fixture.h"
 #include "mesh/mesh_stats.h"
@@ -440,6 +441,37 @@ TEST(CatalogueSqlite, AFullDiskIsNamedAndLosesNothingSaved) {
     EXPECT_EQ(again.artifact("LS-1").meta.site, "kept");
     EXPECT_TRUE(again.meshVersions(id).empty());
     EXPECT_TRUE(again.check().ok());
+}
+
+// The write-ahead log is copied into the file by a thread of its own after each commit
+// (wal_checkpointer.h): the log starts over instead of growing with every save, what was
+// saved is read back by another connection, and once the catalogue closes the file alone
+// holds everything (no log is left beside it).
+TEST(CatalogueSqlite, TheLogIsCheckpointedInTheBackgroundAndNeverGrowsWithEachSave) {
+    ScratchDir d;
+    const std::string where = (d / "wal.lithocat").string();
+    const std::filesystem::path wal = where + "-wal";
+    constexpr int kSaves = 6;
+    const QByteArray blob(1 << 20, 'x');  // 1 MB a save
+    {
+        db::Connection c(db::parseLocation(where), OpenOptions{}, false);
+        c.execDirect("CREATE TABLE t (b BLOB)", "test");
+        std::uintmax_t largest = 0;
+        for (int i = 0; i < kSaves; ++i) {
+            c.begin("test");
+            c.run("INSERT INTO t VALUES (?)", {blob}, "test");
+            c.commit("test");
+            c.drainCheckpoints();
+            largest = std::max(largest, std::filesystem::file_size(wal));
+        }
+        // One save's pages (and a little), not six saves' worth: each checkpoint let the log restart.
+        EXPECT_LT(largest, std::uintmax_t{2} * static_cast<std::uintmax_t>(blob.size())) << "the log grew to " << largest << " bytes";
+        db::Connection other(db::parseLocation(where), OpenOptions{}, true);
+        EXPECT_EQ(other.scalar("SELECT COUNT(*) FROM t", {}, "test").toInt(), kSaves);
+    }
+    EXPECT_TRUE(!std::filesystem::exists(wal) || std::filesystem::file_size(wal) == 0);
+    db::Connection reopened(db::parseLocation(where), OpenOptions{}, true);
+    EXPECT_EQ(reopened.scalar("SELECT SUM(LENGTH(b)) FROM t", {}, "test").toLongLong(), qint64{kSaves} * blob.size());
 }
 
 }  // namespace
