@@ -25,3 +25,31 @@ lithoscan_warnings(test_ui_gui_session)
 add_test(NAME ui_gui_session COMMAND test_ui_gui_session)
 set_tests_properties(ui_gui_session PROPERTIES LABELS "ui;e2e" TIMEOUT 900 ENVIRONMENT
   "QT_QPA_PLATFORM=xcb;QTEST_FUNCTION_TIMEOUT=840000;LITHOSCAN_GANTRY_SIM=$<TARGET_FILE:lithoscan-gantry-sim>")
+
+# The controllers (issue 15: "Qt Test covers the controllers and models"), one program each,
+# without widgets: they run offscreen. lithoscan_ui_controller_test(NAME SOURCE LIBS ... [SIM]):
+# SIM ones start lithoscan-gantry-sim and find it through LITHOSCAN_GANTRY_SIM.
+function(lithoscan_ui_controller_test name source)
+  cmake_parse_arguments(T "SIM" "TIMEOUT" "LIBS" ${ARGN})
+  add_executable(${name} ${source})
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${name} PRIVATE lithoscan_ui_controllers Qt6::Test ${T_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  lithoscan_warnings(${name})
+  string(REPLACE "test_ui_" "ui_" test ${name})
+  add_test(NAME ${test} COMMAND ${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  math(EXPR function_ms "${T_TIMEOUT} * 1000 - 30000")
+  set(env "QT_QPA_PLATFORM=offscreen;QTEST_FUNCTION_TIMEOUT=${function_ms}")
+  if(T_SIM)
+    add_dependencies(${name} lithoscan-gantry-sim)
+    list(APPEND env "LITHOSCAN_GANTRY_SIM=$<TARGET_FILE:lithoscan-gantry-sim>")
+  endif()
+  set_tests_properties(${test} PROPERTIES LABELS ui TIMEOUT ${T_TIMEOUT} ENVIRONMENT "${env}")
+endfunction()
+
+lithoscan_ui_controller_test(test_ui_annotation_document test_annotation_document.cpp)
+lithoscan_ui_controller_test(test_ui_grouping_model test_grouping_model.cpp LIBS lithoscan_synthetic TBB::tbb)
+lithoscan_ui_controller_test(test_ui_catalogue_model test_catalogue_model.cpp LIBS lithoscan_synthetic)
