@@ -117,6 +117,10 @@ QString GroupingModel::inventory(int row) const {
 }
 
 bool GroupingModel::merge(const std::vector<int>& rows) {
+    if (!board_) {
+        error_ = tr("There are no groups to merge: no board has been read.");
+        return false;
+    }
     try {
         proc::GroupingResult r = proc::mergeGroups(groups_, board_->points, rows);
         std::vector<QString> inv;
@@ -132,7 +136,10 @@ bool GroupingModel::merge(const std::vector<int>& rows) {
 }
 
 bool GroupingModel::split(int row, const std::vector<Eigen::Vector2d>& lasso) {
-    if (!board_) return false;
+    if (!board_) {
+        error_ = tr("There is no group to split: no board has been read.");
+        return false;
+    }
     try {
         proc::GroupingResult r = proc::splitGroup(groups_, board_->points, row, lasso);
         std::vector<QString> inv = inventories_;
