@@ -181,6 +181,19 @@ bool CatalogueModel::editField(int row, const std::string& field, const std::str
         r = catalogue_->artifactById(r.id);
         emit dataChanged(index(row, 0), index(row, ColumnCount - 1));
         return true;
+    } catch (const cat::Conflict& e) {
+        // A colleague saved the artifact meanwhile: nothing was overwritten. The row shows
+        // their version from now on, so that an edit made again is made on it.
+        error_ = tr("%1. The row now shows the newer version: make the edit again if it still applies.")
+                     .arg(QString::fromStdString(e.what()));
+        try {
+            r = catalogue_->artifactById(r.id);
+            emit dataChanged(index(row, 0), index(row, ColumnCount - 1));
+        } catch (const Error& again) {
+            error_ += QLatin1Char(' ') + QString::fromStdString(again.what());
+        }
+        emit problem(error_);
+        return false;
     } catch (const Error& e) {
         error_ = QString::fromStdString(e.what());
         emit problem(error_);

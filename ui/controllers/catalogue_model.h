@@ -55,7 +55,8 @@ public:
 
     const cat::ArtifactRow& artifact(int row) const { return rows_.at(static_cast<std::size_t>(row)); }
     int rowOf(qint64 artifactId) const;
-    // Saves a field of an artifact (standard or free); false and error() on a conflict.
+    // Saves a field of an artifact (standard or free); false, error() and problem() on a
+    // conflict (a newer edit saved meanwhile: it is kept, and the row then shows it).
     bool editField(int row, const std::string& field, const std::string& value);
 
 signals:
