@@ -22,3 +22,8 @@ lithoscan_e2e_test(test_e2e_processing SOURCES test_processing.cpp LIBS lithosca
 # The catalogue from the command line (issue 14), on SQLite and on the tests' PostgreSQL server.
 lithoscan_e2e_test(test_e2e_catalogue SOURCES test_catalogue_cli.cpp LIBS lithoscan_io lithoscan_synthetic Qt6::Sql)
 lithoscan_requires_postgres(test_e2e_catalogue)
+# No executable loads Qt 5 (issue 15: ldd of every executable shows no libQt5).
+if(LITHOSCAN_BUILD_UI)
+  add_test(NAME e2e_no_qt5 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_qt5.sh ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(e2e_no_qt5 PROPERTIES LABELS e2e)
+endif()

@@ -172,7 +172,7 @@ private slots:
         w.cataloguePage().selectArtifact(id);
         QTest::mouseClick(child<QPushButton>(w, "inspectArtifact"), Qt::LeftButton);
         QCOMPARE(w.currentPage(), MainWindow::InspectionStep);
-        QTRY_VERIFY_WITH_TIMEOUT(w.inspection().artifactId() == id && !child<QLabel>(w, "meshFigures")->text().isEmpty(), 60000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.inspection().artifactId() == id && child<QLabel>(w, "meshFigures")->text().contains(QLatin1String("Topology")), 60000);
         QTest::mouseClick(child<QPushButton>(w, "viewFront"), Qt::LeftButton);
         QTest::qWait(300);
         const QImage inspectFrame = w.inspection().viewport()->grab();

@@ -141,7 +141,7 @@ AnnotationPage::AnnotationPage(CatalogueModel& catalogue, QWidget* parent)
             if (d->cls == cat::LabelClass::FlakeScar) scar_->setValue(d->scarNumber);
         }
     });
-    connect(loader_, &ArtifactLoader::loaded, this, [this](qint64 id, std::shared_ptr<const MeshArrays> mesh) {
+    connect(loader_, &ArtifactLoader::loaded, this, [this](qint64 id, std::shared_ptr<const MeshArrays> mesh, std::shared_ptr<const MeshStats>) {
         if (id != id_) return;
         std::vector<std::int32_t> labels = mesh->labels;
         cat::Legend legend = cat::defaultLegend(labels);

@@ -10,7 +10,7 @@ namespace lithoscan::ui {
 ArtifactLoader::ArtifactLoader(QObject* parent) : QObject(parent) {
     connect(&watcher_, &QFutureWatcher<Result>::finished, this, [this] {
         const Result r = watcher_.result();
-        if (r.mesh) emit loaded(id_, r.mesh);
+        if (r.mesh) emit loaded(id_, r.mesh, r.stats);
         else emit failed(r.error);
     });
 }
@@ -21,7 +21,16 @@ void ArtifactLoader::load(const QString& location, qint64 artifactId) {
     watcher_.setFuture(QtConcurrent::run([loc = location.toStdString(), artifactId] {
         Result r;
         try {
-            r.mesh = std::make_shared<const MeshArrays>(loadArtifactMesh(loc, artifactId));
+            auto mesh = std::make_shared<const MeshArrays>(loadArtifactMesh(loc, artifactId));
+            IndexedMesh m;
+            m.vertices.reserve(mesh->vertexCount());
+            for (std::size_t i = 0; i < mesh->vertexCount(); ++i)
+                m.vertices.addPoint({mesh->xyz[3 * i], mesh->xyz[3 * i + 1], mesh->xyz[3 * i + 2]});
+            m.triangles.resize(mesh->faceCount());
+            for (std::size_t f = 0; f < mesh->faceCount(); ++f)
+                m.triangles[f] = {mesh->triangles[3 * f], mesh->triangles[3 * f + 1], mesh->triangles[3 * f + 2]};
+            r.stats = std::make_shared<const MeshStats>(computeMeshStats(m));
+            r.mesh = std::move(mesh);
         } catch (const Error& e) {
             r.error = QString::fromStdString(e.what());
         }

@@ -1,6 +1,6 @@
-// ArtifactView: the viewport, mesh actor and loading shared by the inspection and annotation
-// pages: an artifact's current mesh (with its newest annotation set's labels) is loaded from
-// the catalogue in a worker thread (mesh_arrays.h), then shown; the page is told when.
+// ArtifactLoader: the loading shared by the inspection and annotation pages: an artifact's
+// current mesh (with its newest annotation set's labels) is loaded from the catalogue in a
+// worker thread (mesh_arrays.h) with its topology figures; the page is told when.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +11,7 @@
 #include <QString>
 
 #include "controllers/mesh_arrays.h"
+#include "mesh/mesh_stats.h"
 
 namespace lithoscan::ui {
 
@@ -27,12 +28,14 @@ public:
     qint64 artifactId() const { return id_; }
 
 signals:
-    void loaded(qint64 artifactId, std::shared_ptr<const MeshArrays> mesh);
+    // The mesh and its topology figures (holes, components, ...), both computed in the worker.
+    void loaded(qint64 artifactId, std::shared_ptr<const MeshArrays> mesh, std::shared_ptr<const MeshStats> stats);
     void failed(const QString& message);
 
 private:
     struct Result {
         std::shared_ptr<const MeshArrays> mesh;
+        std::shared_ptr<const MeshStats> stats;
         QString error;
     };
     QFutureWatcher<Result> watcher_;

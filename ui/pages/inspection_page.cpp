@@ -197,8 +197,8 @@ InspectionPage::InspectionPage(CatalogueModel& catalogue, QWidget* parent) : QWi
     connect(annotate_, &QPushButton::clicked, this, [this] {
         if (id_) emit annotateRequested(id_);
     });
-    connect(loader_, &ArtifactLoader::loaded, this, [this](qint64 id, std::shared_ptr<const MeshArrays> mesh) {
-        if (id == id_) showMesh(std::move(mesh));
+    connect(loader_, &ArtifactLoader::loaded, this, [this](qint64 id, std::shared_ptr<const MeshArrays> mesh, std::shared_ptr<const MeshStats> stats) {
+        if (id == id_) showMesh(std::move(mesh), std::move(stats));
     });
     connect(loader_, &ArtifactLoader::failed, this, [this](const QString& m) { emit logMessage(tr("Cannot show the artifact: %1").arg(m)); });
 }
@@ -218,7 +218,7 @@ void InspectionPage::showArtifact(qint64 artifactId) {
     loader_->load(catalogue_.location(), artifactId);
 }
 
-void InspectionPage::showMesh(std::shared_ptr<const MeshArrays> mesh) {
+void InspectionPage::showMesh(std::shared_ptr<const MeshArrays> mesh, std::shared_ptr<const MeshStats> stats) {
     arrays_ = std::move(mesh);
     mesh_->setMesh(arrays_->xyz, arrays_->triangles, {}, {});
     recolour();
@@ -241,6 +241,12 @@ void InspectionPage::showMesh(std::shared_ptr<const MeshArrays> mesh) {
                    .arg(b.max[2] - b.min[2], 0, 'f', 1)
                    .arg(m.area, 0, 'f', 0)
                    .arg(m.volume ? tr("%L1 mm³ (closed)").arg(*m.volume, 0, 'f', 0) : tr("none (the mesh is open)"));
+    }
+    if (stats) {
+        text += QLatin1Char('\n') + tr("Topology: %n component(s), ", nullptr, static_cast<int>(stats->components)) +
+                tr("%n hole(s) left", nullptr, static_cast<int>(stats->boundaryLoops)) +
+                (stats->nonManifoldEdges ? tr(", %L1 non-manifold edges").arg(stats->nonManifoldEdges) : QString()) +
+                (stats->degenerateFaces ? tr(", %L1 degenerate faces").arg(stats->degenerateFaces) : QString()) + QLatin1Char('.');
     }
     figures_->setText(text);
     obliqueView(*view_);

@@ -16,6 +16,10 @@ class QLineEdit;
 class QPushButton;
 class vtkLegendScaleActor;
 
+namespace lithoscan {
+struct MeshStats;
+}
+
 namespace lithoscan::ui {
 
 class ArtifactLoader;
@@ -45,7 +49,7 @@ signals:
     void shown(qint64 artifactId);  // the mesh is on screen
 
 private:
-    void showMesh(std::shared_ptr<const MeshArrays> mesh);
+    void showMesh(std::shared_ptr<const MeshArrays> mesh, std::shared_ptr<const MeshStats> stats);
     void recolour();
     void showMetadata();
     void saveMetadata();
