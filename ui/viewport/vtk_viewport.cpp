@@ -10,15 +10,21 @@
 #include <QOpenGLContext>
 #include <QSurfaceFormat>
 
+#include <vtkAssembly.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
+#include <vtkDataSet.h>
+#include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
 #include <vtkOpenGLState.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProp.h>
+#include <vtkProp3DCollection.h>
+#include <vtkTypeInt32Array.h>
 
 #include "viewport/mesh_actor.h"
 #include "viewport/point_stream.h"
@@ -77,6 +83,49 @@ std::pair<std::array<double, 3>, std::array<double, 3>> pickRay(vtkRenderer* ren
     return {ends[0], ends[1]};
 }
 
+// The chunks (actors) of the visible clouds.
+template <class F>
+void forEachChunk(const std::vector<vtkSmartPointer<vtkProp3D>>& clouds, F&& f) {
+    for (const auto& cloud : clouds) {
+        auto* assembly = vtkAssembly::SafeDownCast(cloud);
+        if (assembly == nullptr || !assembly->GetVisibility()) continue;
+        vtkProp3DCollection* parts = assembly->GetParts();
+        vtkCollectionSimpleIterator it;
+        parts->InitTraversal(it);
+        while (vtkProp3D* part = parts->GetNextProp3D(it)) {
+            auto* actor = vtkActor::SafeDownCast(part);
+            if (actor == nullptr || !actor->GetVisibility() || actor->GetMapper() == nullptr) continue;
+            auto* poly = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInput());
+            if (poly != nullptr && poly->GetVerts() != nullptr) f(*poly->GetVerts());
+        }
+    }
+}
+
+// Draws at most `budget` points of the clouds: each chunk's poly-vertex cell is cut to the same
+// fraction of its drawn ids (a prefix, which PointStreamActor keeps in a random order). Only a
+// chunk whose cut changes is modified, so at rest nothing is uploaded again. Returns the points
+// drawn.
+std::size_t applyPointBudget(const std::vector<vtkSmartPointer<vtkProp3D>>& clouds, std::size_t budget) {
+    std::size_t total = 0;
+    forEachChunk(clouds, [&](vtkCellArray& verts) { total += static_cast<std::size_t>(verts.GetNumberOfConnectivityIds()); });
+    const double fraction = budget == 0 || total <= budget ? 1.0 : static_cast<double>(budget) / static_cast<double>(total);
+    std::size_t drawn = 0;
+    forEachChunk(clouds, [&](vtkCellArray& verts) {
+        if (verts.IsStorage64Bit()) return;  // not a PointStreamActor's
+        const auto n = static_cast<std::size_t>(verts.GetNumberOfConnectivityIds());
+        const auto m = fraction >= 1.0 ? n : static_cast<std::size_t>(static_cast<double>(n) * fraction);
+        auto* offsets = verts.GetOffsetsArray32();
+        const std::size_t now = offsets->GetNumberOfValues() > 1 ? static_cast<std::size_t>(offsets->GetValue(1)) : 0;
+        drawn += m;
+        if (now == m) return;
+        offsets->Reset();
+        offsets->InsertNextValue(0);
+        if (m > 0) offsets->InsertNextValue(static_cast<vtkTypeInt32>(m));
+        verts.Modified();
+    });
+    return drawn;
+}
+
 }  // namespace
 
 void VtkViewport::setDefaultSurfaceFormat() {
@@ -114,6 +163,9 @@ VtkViewport::VtkViewport(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_
     d_->interactor->AddObserver(vtkCommand::RenderEvent, callback(onInteractorRender, this));
     d_->interactor->SetInteractorStyle(d_->trackball);
     d_->interactor->Initialize();
+
+    d_->renderTimer.setSingleShot(true);
+    connect(&d_->renderTimer, &QTimer::timeout, this, [this] { update(); });
 
     d_->pointPicker->SetTolerance(0.005);  // of the window's diagonal
     d_->pointPicker->PickFromListOn();
@@ -170,12 +222,15 @@ void VtkViewport::resizeGL(int, int) {
 
 void VtkViewport::paintGL() {
     if (d_->context == nullptr) return;
+    d_->sinceFrame.start();
+    d_->renderTimer.stop();  // this frame shows whatever a deferred render was for
     auto* window = d_->window.Get();
     const int* size = window->GetSize();
     auto* state = window->GetState();
     state->Reset();  // Qt changed GL behind VTK's cache: read it again
     state->Push();
     state->vtkglDepthFunc(GL_LEQUAL);  // Qt leaves GL_LESS, VTK expects GL_LEQUAL
+    d_->pointsDrawn = applyPointBudget(d_->clouds, d_->pointBudget);
     window->Render();
     state->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
     state->vtkglDrawBuffer(GL_COLOR_ATTACHMENT0);
@@ -185,14 +240,15 @@ void VtkViewport::paintGL() {
     state->vtkglClearColor(0.0f, 0.0f, 0.0f, 1.0f);
     state->vtkglClear(GL_COLOR_BUFFER_BIT);
     state->Pop();
+    d_->lastPaintMs = static_cast<double>(d_->sinceFrame.nsecsElapsed()) / 1e6;
     emit frameRendered();
 }
 
 void VtkViewport::add(PointStreamActor& cloud) {
-    vtkActor* actor = cloud.actor();
-    if (std::find(d_->clouds.begin(), d_->clouds.end(), actor) != d_->clouds.end()) return;
-    d_->clouds.emplace_back(actor);
-    d_->renderer->AddActor(actor);
+    vtkProp3D* prop = cloud.prop();
+    if (std::find(d_->clouds.begin(), d_->clouds.end(), prop) != d_->clouds.end()) return;
+    d_->clouds.emplace_back(prop);
+    d_->renderer->AddViewProp(prop);
     render();
 }
 
@@ -210,9 +266,9 @@ void VtkViewport::add(MeshActor& mesh) {
 }
 
 void VtkViewport::remove(PointStreamActor& cloud) {
-    vtkActor* actor = cloud.actor();
-    std::erase_if(d_->clouds, [actor](const auto& a) { return a == actor; });
-    d_->renderer->RemoveActor(actor);
+    vtkProp3D* prop = cloud.prop();
+    std::erase_if(d_->clouds, [prop](const auto& a) { return a == prop; });
+    d_->renderer->RemoveViewProp(prop);
     render();
 }
 
@@ -227,6 +283,13 @@ void VtkViewport::setBackground(const QColor& colour) {
     d_->renderer->SetBackground(colour.redF(), colour.greenF(), colour.blueF());
     render();
 }
+
+void VtkViewport::setPointBudget(std::size_t points) {
+    d_->pointBudget = points;
+    render();
+}
+std::size_t VtkViewport::pointBudget() const noexcept { return d_->pointBudget; }
+std::size_t VtkViewport::pointsDrawnLastFrame() const noexcept { return d_->pointsDrawn; }
 
 void VtkViewport::setInteractionMode(InteractionMode mode) {
     d_->mode = mode;
@@ -344,10 +407,19 @@ std::optional<PickHit> VtkViewport::pickPoint(QPoint pixel) const {
     const double y = size[1] - 1 - pixel.y() * d_->dpr;
     auto* picker = d_->pointPicker.Get();
     picker->InitializePickList();
-    for (const auto& actor : d_->clouds) picker->AddPickList(actor);
+    for (const auto& prop : d_->clouds) picker->AddPickList(prop);
     if (picker->Pick(x, y, 0.0, d_->renderer) == 0 || picker->GetPointId() < 0) return std::nullopt;
     PickHit hit;
-    hit.id = picker->GetPointId();
+    // The id within the picked chunk (in arrival order), plus the chunk's first id in the cloud.
+    vtkIdType base = 0, local = picker->GetPointId();
+    if (vtkDataSet* chunk = picker->GetDataSet()) {
+        vtkFieldData* fields = chunk->GetFieldData();
+        if (auto* a = vtkIdTypeArray::SafeDownCast(fields->GetArray(PointStreamActor::kIdBaseArray))) base = a->GetValue(0);
+        if (auto* order = vtkTypeInt32Array::SafeDownCast(fields->GetArray(PointStreamActor::kOrderArray));
+            order != nullptr && local < order->GetNumberOfValues())
+            local = order->GetValue(local);
+    }
+    hit.id = base + local;
     picker->GetPickPosition(hit.position.data());
     return hit;
 }
@@ -388,7 +460,19 @@ std::optional<PickHit> VtkViewport::pickFace(QPoint pixel) const {
 
 QImage VtkViewport::grab() { return grabFramebuffer(); }
 
-void VtkViewport::render() { update(); }
+void VtkViewport::render() {
+    // Many calls (a block of points per head, a camera change) make one frame, and a frame
+    // starts at most once per frame interval (viewport_impl.h): a QWidget::update() alone
+    // coalesces calls but paints again as soon as the last paint ends.
+    if (d_->renderTimer.isActive()) return;
+    const double interval = std::clamp(2.0 * d_->lastPaintMs, 16.0, 250.0);
+    const double since = d_->sinceFrame.isValid() ? static_cast<double>(d_->sinceFrame.elapsed()) : interval;
+    if (since >= interval) {
+        update();
+        return;
+    }
+    d_->renderTimer.start(static_cast<int>(std::ceil(interval - since)));
+}
 
 vtkRenderer* VtkViewport::renderer() const noexcept { return d_->renderer; }
 vtkGenericOpenGLRenderWindow* VtkViewport::renderWindow() const noexcept { return d_->window; }

@@ -11,7 +11,9 @@
 //
 // Mouse, wheel and key events go to a vtkGenericRenderWindowInteractor with a trackball style,
 // or a top-down style (2D pan and zoom, the camera looking down -z) for the board. Renders are
-// requested with render() (a QWidget::update()), never done outside paintGL.
+// requested with render(), never done outside paintGL; render() coalesces requests into at
+// most one frame per frame interval (twice the last paint's time, 16-250 ms), because a paint
+// runs on the UI thread and a stream of blocks would otherwise keep it painting.
 //
 // Data goes in as PointStreamActor (a growing cloud) and MeshActor (a labelled mesh); the
 // header keeps VTK out (pimpl, forward declarations) so the rest of ui/ includes it cheaply.
@@ -69,6 +71,16 @@ public:
 
     void setBackground(const QColor& colour);
 
+    // At most this many points of all the clouds are drawn per frame (0: no bound): past it each
+    // chunk of each cloud draws the same fraction of its drawn set, a uniform sample (see
+    // PointStreamActor). A paint runs on the UI thread, and Mesa llvmpipe draws about 2-4 M points
+    // a second on two cores, so the default keeps a frame near 50 ms or less; the clouds' own
+    // display budgets still choose which points may be drawn at all.
+    static constexpr std::size_t kDefaultPointBudget = 100'000;
+    void setPointBudget(std::size_t points);
+    std::size_t pointBudget() const noexcept;
+    std::size_t pointsDrawnLastFrame() const noexcept;
+
     void setInteractionMode(InteractionMode mode);  // TopDown also turns the camera to Top
     InteractionMode interactionMode() const noexcept;
 
@@ -107,7 +119,8 @@ public:
     // which returns a QPixmap of the widget.
     QImage grab();
 
-    // Schedules a repaint (new data, a camera change made through renderer()).
+    // Schedules a repaint (new data, a camera change made through renderer()); calls within a
+    // frame interval make one frame.
     void render();
 
     // For what this class does not wrap (e.g. a scale bar). Null never.
