@@ -29,6 +29,7 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 # Benchmarks print their figures and the ratio to their anchors; they are not tests.
+# bench_viewport needs a display: without DISPLAY it runs itself again under xvfb-run -a.
 bench: build
 	for b in $(BUILD)/bin/bench_*; do $$b; done
 

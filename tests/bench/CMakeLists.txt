@@ -61,3 +61,15 @@ add_executable(bench_catalogue bench_catalogue.cpp bench_support_table.cpp)
 target_link_libraries(bench_catalogue PRIVATE lithoscan_catalogue lithoscan_synthetic Qt6::Sql)
 target_compile_definitions(bench_catalogue PRIVATE LITHOSCAN_PG_SCRIPT="${CMAKE_SOURCE_DIR}/tests/support/pg_test_server.sh")
 lithoscan_warnings(bench_catalogue)
+
+# The viewport (issue 15, "Viewport"): the real main window on the demo gantry at full speed,
+# the UI thread's longest stall while scanning and while processing, points per second into
+# the viewport, frame times at 10 M points and at a 1 M triangle mesh. It needs a display: it
+# runs itself again under xvfb-run when DISPLAY is unset (so `make bench` works headless).
+if(LITHOSCAN_BUILD_UI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets)
+  add_executable(bench_viewport bench_viewport.cpp)
+  target_link_libraries(bench_viewport PRIVATE lithoscan_ui_main lithoscan_synthetic)
+  add_dependencies(bench_viewport lithoscan-gantry-sim)
+  lithoscan_warnings(bench_viewport)
+endif()

@@ -315,6 +315,35 @@ private slots:
         QCOMPARE(point->id, std::int64_t{1});
         QVERIFY(!view.pickPoint(QPoint(2, 2)).has_value());
     }
+
+    void pickingALargeCloudNamesPointsByArrival() {
+        // 160k points: the first chunk (131072) is full and stores its points shuffled for the
+        // point budget; a pick still names a point by the order it was appended in.
+        VtkViewport view;
+        show(view);
+        PointStreamActor cloud;
+        constexpr int side = 400;
+        std::vector<float> xyz;
+        for (int i = 0; i < side * side; ++i) {
+            xyz.push_back(100.0f * static_cast<float>(i % side) / side);
+            xyz.push_back(100.0f * static_cast<float>(i / side) / side);
+            xyz.push_back(0.0f);
+        }
+        cloud.append(xyz, Head::A);
+        QVERIFY(cloud.chunkCount() >= 2);
+        view.add(cloud);
+        view.setStandardView(StandardView::Top);
+        view.resetCamera({0.0, 100.0, 0.0, 100.0, 0.0, 1.0});
+        view.grab();
+        QVERIFY(view.pointsDrawnLastFrame() <= view.pointBudget());
+        for (const QPoint p : {QPoint(view.width() / 3, view.height() / 3), QPoint(view.width() / 2, view.height() / 2)}) {
+            const auto hit = view.pickPoint(p);
+            QVERIFY(hit.has_value());
+            QVERIFY(hit->id >= 0 && hit->id < side * side);
+            const auto i = static_cast<std::size_t>(hit->id);
+            for (std::size_t k = 0; k < 3; ++k) QVERIFY(std::abs(xyz[3 * i + k] - hit->position[k]) < 1e-4);
+        }
+    }
 };
 
 QTEST_MAIN(TestViewport)
