@@ -52,4 +52,6 @@ endfunction()
 
 lithoscan_ui_controller_test(test_ui_annotation_document test_annotation_document.cpp)
 lithoscan_ui_controller_test(test_ui_grouping_model test_grouping_model.cpp LIBS lithoscan_synthetic TBB::tbb)
+lithoscan_ui_controller_test(test_ui_processing_queue test_processing_queue.cpp LIBS lithoscan_synthetic TBB::tbb TIMEOUT 900)
 lithoscan_ui_controller_test(test_ui_catalogue_model test_catalogue_model.cpp LIBS lithoscan_synthetic)
+lithoscan_ui_controller_test(test_ui_scan_controller test_scan_controller.cpp LIBS lithoscan_synthetic SIM TIMEOUT 900)
