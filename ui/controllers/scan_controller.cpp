@@ -12,6 +12,7 @@
 #include "base/error.h"
 #include "pipeline/calibration_job.h"
 #include "pipeline/simulated_gantry.h"
+#include "processing/board_points.h"
 #include "processing/head_calibration.h"
 #include "synthetic/board_scene.h"
 #include "synthetic/scene_json.h"
@@ -31,6 +32,14 @@ struct ScanController::Worker {
 namespace {
 
 fs::path toPath(const QString& s) { return fs::path(s.toStdString()); }
+
+// The worker's folders: an IoError (which the jobs report as a problem) rather than a
+// filesystem_error, which would leave the worker thread and end the application.
+void makeFolder(const fs::path& folder) {
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    if (ec) throw IoError(folder, "cannot create the folder: " + ec.message());
+}
 
 QString sessionsFolder(const QString& work) { return QDir(work).filePath(QStringLiteral("sessions")); }
 
@@ -106,6 +115,13 @@ QStringList ScanController::unfinishedSessions(const QString& workFolder) {
 
 void ScanController::post(std::function<void()> f) { QMetaObject::invokeMethod(this, std::move(f), Qt::QueuedConnection); }
 
+void ScanController::finish(std::function<void()> f) {
+    // Not busy before the GUI thread hears of the end, so that what it does on hearing it (the
+    // page's Resume on Stopped, a scan after the calibration) is not refused as "busy".
+    worker_->busy = false;
+    post(std::move(f));
+}
+
 void ScanController::setState(State s) {
     if (s == state_) return;
     state_ = s;
@@ -145,7 +161,7 @@ void ScanController::connectGantry() {
     run(tr("Starting the demo gantry: laying %1 synthetic stone tools on the board...").arg(s.demoArtifacts), [this, s](std::stop_token) {
         try {
             const fs::path demo = toPath(QDir(s.workFolder).filePath(QStringLiteral("demo")));
-            fs::create_directories(demo);
+            makeFolder(demo);
             synth::BoardOptions options;
             options.artifacts = s.demoArtifacts;
             options.seed = s.demoSeed;
@@ -160,7 +176,7 @@ void ScanController::connectGantry() {
                 std::lock_guard lock(worker_->mutex);
                 worker_->gantry = std::move(gantry);
             }
-            post([this, scenePath, region, n = scene.artifacts.size()] {
+            finish([this, scenePath, region, n = scene.artifacts.size()] {
                 demoScene_ = QString::fromStdString(scenePath.string());
                 demoRegion_ = region;
                 emit logMessage(tr("Demo gantry ready: %1 tools on the board; the simulator speaks GRBL 1.1 and the sensor "
@@ -168,7 +184,7 @@ void ScanController::connectGantry() {
                 setState(State::Connected);
             });
         } catch (const Error& e) {
-            post([this, m = std::string(e.what())] {
+            finish([this, m = std::string(e.what())] {
                 emit problem(tr("The demo gantry did not start: %1").arg(QString::fromStdString(m)),
                              tr("Build lithoscan-gantry-sim (make run builds it) and try again."));
                 setState(State::Failed);
@@ -186,7 +202,14 @@ void ScanController::disconnectGantry() {
     emit logMessage(tr("Disconnected from the gantry."));
 }
 
+bool ScanController::refuseWhileBusy() {
+    if (!busy()) return false;
+    emit logMessage(tr("Busy: wait until the current step has finished, or stop it."));
+    return true;
+}
+
 void ScanController::calibrate() {
+    if (refuseWhileBusy()) return;
     if (state_ == State::Disconnected) {
         emit problem(tr("The gantry is not connected."), tr("Press Connect first."));
         return;
@@ -200,7 +223,7 @@ void ScanController::calibrate() {
     run(tr("Calibrating: scanning the %1 calibration spheres...").arg(pipeline::kDemoSpheres.size()), [this, s, folder](std::stop_token stop) {
         try {
             const fs::path session = toPath(folder);
-            fs::create_directories(session.parent_path());
+            makeFolder(session.parent_path());
             fs::path target = toPath(s.calibrationTarget);
             std::unique_ptr<pipeline::SimulatedGantry> spheres;
             QString motion = s.motionPort, sensors = s.sensorsPort;
@@ -221,11 +244,12 @@ void ScanController::calibrate() {
             scan.region = pipeline::kDemoSphereRegion;
             settingsForJob_ = scan;
             scanJob(folder, false, false, stop);
-            if (stop.stop_requested()) return;
+            if (stop.stop_requested()) throw Cancelled();
             const proc::CalibrationResult r = pipeline::calibrateSession(session, target);
             QStringList lines;
             for (const auto& h : r.heads) lines << QString::fromStdString(pipeline::describeHead(h));
-            post([this, r_ok = r.ok(), lines, file = QString::fromStdString((session / proc::kCalibrationFile).string())] {
+            finish([this, r_ok = r.ok(), lines, file = QString::fromStdString((session / proc::kCalibrationFile).string())] {
+                flushPoints();
                 if (r_ok) calibrationFile_ = file;
                 for (const QString& l : lines) emit logMessage(l);
                 emit logMessage(r_ok ? tr("Calibration done: %1").arg(file) : tr("Calibration failed; the heads keep their factory calibration."));
@@ -233,9 +257,13 @@ void ScanController::calibrate() {
                 setState(State::Connected);
             });
         } catch (const Cancelled&) {
-            post([this] { setState(State::Connected); emit logMessage(tr("Calibration stopped.")); });
+            finish([this] {
+                flushPoints();
+                setState(State::Connected);
+                emit logMessage(tr("Calibration stopped."));
+            });
         } catch (const Error& e) {
-            post([this, m = std::string(e.what())] {
+            finish([this, m = std::string(e.what())] {
                 emit problem(tr("Calibration failed: %1").arg(QString::fromStdString(m)), adviceFor(m));
                 setState(State::Connected);
             });
@@ -244,6 +272,7 @@ void ScanController::calibrate() {
 }
 
 void ScanController::startScan() {
+    if (refuseWhileBusy()) return;
     if (state_ == State::Disconnected) {
         emit problem(tr("The gantry is not connected."), tr("Press Connect first."));
         return;
@@ -267,6 +296,7 @@ void ScanController::startScan() {
 }
 
 void ScanController::resumeSession(const QString& folder) {
+    if (refuseWhileBusy()) return;
     ScanSettings s = settings_;
     {
         std::lock_guard lock(worker_->mutex);
@@ -278,32 +308,61 @@ void ScanController::resumeSession(const QString& folder) {
     settingsForJob_ = s;
     sessionFolder_ = folder;
     activeRegion_ = s.region;
+    pointsTaken_ = 0;
     emit scanStarted();
     setState(State::Scanning);
     run(tr("Resuming the session %1 from its journal...").arg(folder), [this, folder](std::stop_token stop) { boardScan(folder, true, stop); });
 }
 
+void ScanController::replayJournal(const QString& folder) {
+    PointCloud taken;
+    try {
+        std::optional<proc::HeadCalibrations> calibration;
+        if (!calibrationFile_.isEmpty()) calibration = proc::readCalibration(toPath(calibrationFile_));
+        taken = proc::sessionBoardPoints(toPath(folder), calibration);
+    } catch (const Error& e) {
+        // The scan can go on without them; the page says why the board starts empty.
+        post([this, m = QString::fromStdString(e.what())] { emit logMessage(tr("The points taken before cannot be shown: %1").arg(m)); });
+        return;
+    }
+    std::lock_guard lock(pointsMutex_);
+    for (std::size_t i = 0; i < taken.size(); ++i) {
+        const auto h = static_cast<std::size_t>(taken.head(i));
+        if (h >= pending_.size()) continue;  // no head known: not drawn in a head's colour
+        const Eigen::Vector3f p = taken.position(i);
+        pending_[h].insert(pending_[h].end(), {p.x(), p.y(), p.z()});
+    }
+}
+
 void ScanController::boardScan(const QString& folder, bool resume, std::stop_token stop) {
     try {
-        scanJob(folder, resume, true, stop);
-        if (stop.stop_requested()) return;
+        // The page cleared the board at scanStarted and the session hands over only the
+        // profiles it takes from now on: the journal's come first.
+        if (resume) replayJournal(folder);
+        scanJob(folder, resume, true, stop);  // returns when the journal is complete
         const QString calibration = calibrationFile_;
-        if (!calibration.isEmpty())
-            fs::copy_file(toPath(calibration), toPath(folder) / proc::kCalibrationFile, fs::copy_options::overwrite_existing);
-        post([this, folder] {
+        if (!calibration.isEmpty()) {
+            std::error_code ec;
+            fs::copy_file(toPath(calibration), toPath(folder) / proc::kCalibrationFile, fs::copy_options::overwrite_existing, ec);
+            if (ec) throw IoError(toPath(folder) / proc::kCalibrationFile, "cannot copy the calibration into the session: " + ec.message());
+        }
+        finish([this, folder] {
+            flushPoints();
             resumable_ = false;
             setState(State::Done);
             emit logMessage(tr("Scan done: %1 points in %2.").arg(pointsTaken_).arg(folder));
             emit scanFinished(folder);
         });
     } catch (const Cancelled&) {
-        post([this] {
+        finish([this] {
+            flushPoints();
             resumable_ = true;
             setState(State::Stopped);
             emit logMessage(tr("Scan stopped. The journal keeps every profile taken: Resume goes on from there."));
         });
     } catch (const Error& e) {
-        post([this, m = std::string(e.what())] {
+        finish([this, m = std::string(e.what())] {
+            flushPoints();
             resumable_ = true;
             setState(State::Failed);
             emit logMessage(tr("The scan failed: %1").arg(QString::fromStdString(m)));
@@ -360,7 +419,17 @@ void ScanController::scanJob(const QString& folder, bool resume, bool liveCalibr
             emit progressChanged(p.fraction, p.secondsLeft, QString::fromStdString(p.message));
         });
     });
-    session.onLog([this](std::string_view line) { post([this, l = QString::fromStdString(std::string(line))] { emit logMessage(l); }); });
+    session.onLog([this, timeout = o.reconnectTimeout.count()](std::string_view line) {
+        post([this, timeout, l = QString::fromStdString(std::string(line))] {
+            emit logMessage(l);
+            // The session reconnects by itself; the curator hears of it now, not only if that fails.
+            static const QLatin1String lost("link lost: ");
+            if (l.startsWith(lost))
+                emit problem(tr("The link to the gantry was lost: %1.").arg(l.mid(lost.size()).section(QLatin1String("; reconnecting"), 0, 0)),
+                             tr("Check that the gantry's cables are plugged in and its power is on. Lithoscan reconnects by itself "
+                                "for %1 s and goes on where it stopped: nothing scanned is lost.").arg(timeout));
+        });
+    });
     {
         std::lock_guard lock(worker_->mutex);
         worker_->session = &session;

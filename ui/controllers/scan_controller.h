@@ -4,8 +4,11 @@
 // worker thread, and hands the GUI thread what it shows:
 //   - the heads' points, converted from profiles in the worker and taken in blocks by a timer
 //     (never a signal per profile: the UI thread must not stall, at a million points a second);
+//     a resumed session first hands over the points of the profiles its journal holds, and the
+//     last block of a step comes before the signal that the step ended;
 //   - state changes, progress with the time left, log lines in plain words;
-//   - a problem (an unplugged cable, a device alarm) with what to do about it.
+//   - a problem (an unplugged cable, a device alarm) with what to do about it; a lost link is
+//     reported when it is lost, while the session reconnects by itself (and again if it cannot).
 // With "Demo gantry" it lays the demo board and runs lithoscan-gantry-sim in the background
 // (core/pipeline/simulated_gantry.h): the calibration spheres for Calibrate, the board for Scan.
 // Sessions live in `workFolder/sessions`; an unfinished one resumes from its journal.
@@ -99,10 +102,13 @@ private:
     struct Worker;
     void run(const QString& what, std::function<void(std::stop_token)> job);
     void setState(State s);
+    bool refuseWhileBusy();  // true (and a log line) while a job runs: the step asked for changes nothing
     void post(std::function<void()> f);  // runs f on the GUI thread
+    void finish(std::function<void()> f);  // the job's last word: not busy, then post(f)
     void flushPoints();
     void scanJob(const QString& folder, bool resume, bool liveCalibrated, std::stop_token stop);
     void boardScan(const QString& folder, bool resume, std::stop_token stop);
+    void replayJournal(const QString& folder);  // a resumed session's points taken before, for the page
 
     ScanSettings settings_;
     ScanSettings settingsForJob_;  // what the running job uses (its ports, its region)
