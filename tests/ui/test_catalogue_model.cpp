@@ -4,8 +4,8 @@
 // select exactly the artifacts that match (material=flint and site~abri: one) and a malformed
 // filter is refused; an edit is saved at once, and an edit based on a row a colleague changed
 // meanwhile (another connection) is reported through problem() and overwrites nothing;
-// thumbnails arrive (thumbnailReady), are cached on disk and read back from there; a rendered
-// thumbnail of a tool is not blank.
+// thumbnails arrive (thumbnailReady), are cached on disk and read back from there, and a new
+// mesh version gets a new one; a rendered thumbnail of a tool is not blank.
 #include <QDir>
 #include <QFileInfo>
 #include <QSignalSpy>
@@ -205,6 +205,23 @@ private slots:
             QVERIFY2(QFileInfo::exists(file), qPrintable(file));
         }
         QVERIFY(m.thumbnail(ids_.at("A-4")).isNull());  // no mesh, no thumbnail
+
+        // A new mesh version of A-3 (processed again): after refresh() its thumbnail is made again.
+        const qint64 id3 = ids_.at("A-3");
+        const QImage old3 = m.thumbnail(id3);
+        {
+            cat::Catalogue colleague = cat::Catalogue::open(location_.toStdString());
+            colleague.storeMesh(id3, toTriMesh(synth::posedArtifact(scene(), 0).mesh), "test again");
+        }
+        m.refresh();
+        const int row3 = m.rowOf(id3);
+        QCOMPARE(m.artifact(row3).currentMesh->version, 2);
+        QVERIFY(!m.data(m.index(row3, CatalogueModel::Thumbnail), Qt::DecorationRole).isValid());  // the old one is gone
+        QTRY_COMPARE_WITH_TIMEOUT(ready.count(), 4, 120000);
+        QCOMPARE(ready.at(3).at(0).toLongLong(), id3);
+        QVERIFY(m.thumbnail(id3) != old3);
+        QVERIFY(QFileInfo::exists(thumbnailPath(cache, location_, id3, 2)));
+        QCOMPARE(m.thumbnail(ids_.at("A-2")).isNull(), false);  // the others stay
 
         // A second table on the same cache reads the file instead of rendering: a file replaced
         // by a plain square comes back as that square.

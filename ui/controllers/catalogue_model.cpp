@@ -67,6 +67,13 @@ void CatalogueModel::refresh() {
         auto rows = catalogue_->list(filters_);
         beginResetModel();
         rows_ = std::move(rows);
+        // A thumbnail of an older mesh version goes; the view asks for the new one.
+        for (const cat::ArtifactRow& r : rows_) {
+            const auto asked = requested_.find(r.id);
+            if (asked == requested_.end() || (r.currentMesh && asked->second == r.currentMesh->version)) continue;
+            requested_.erase(asked);
+            thumbnails_.remove(r.id);
+        }
         endResetModel();
     } catch (const Error& e) {
         error_ = QString::fromStdString(e.what());
@@ -96,11 +103,14 @@ int CatalogueModel::rowOf(qint64 artifactId) const {
 }
 
 void CatalogueModel::requestThumbnail(const cat::ArtifactRow& row) const {
-    if (!row.currentMesh || requested_.count(row.id)) return;
-    requested_.insert(row.id);
-    const QString cache = cacheFolder_.isEmpty() ? QString() : thumbnailPath(cacheFolder_, location_, row.id, row.currentMesh->version);
+    if (!row.currentMesh) return;
+    const int version = row.currentMesh->version;
+    const auto asked = requested_.find(row.id);
+    if (asked != requested_.end() && asked->second == version) return;
+    requested_[row.id] = version;
+    const QString cache = cacheFolder_.isEmpty() ? QString() : thumbnailPath(cacheFolder_, location_, row.id, version);
     QPointer<CatalogueModel> self(const_cast<CatalogueModel*>(this));
-    pool_.start([self, cache, location = location_.toStdString(), id = row.id] {
+    pool_.start([self, cache, location = location_.toStdString(), id = row.id, version] {
         QImage image;
         if (!cache.isEmpty() && QFileInfo::exists(cache)) image.load(cache);
         if (image.isNull()) {
@@ -113,8 +123,10 @@ void CatalogueModel::requestThumbnail(const cat::ArtifactRow& row) const {
             }
         }
         QMetaObject::invokeMethod(
-            self, [self, id, image] {
+            self, [self, id, version, image] {
                 if (!self) return;
+                const auto wanted = self->requested_.find(id);
+                if (wanted == self->requested_.end() || wanted->second != version) return;  // an older mesh's
                 self->thumbnails_.insert(id, image);
                 const int r = self->rowOf(id);
                 if (r >= 0) emit self->dataChanged(self->index(r, Thumbnail), self->index(r, Thumbnail));

@@ -3,7 +3,8 @@
 // and saved at once as one edit (with the row version, so a colleague's newer edit is not
 // overwritten: the conflict is reported). Field filters go to the catalogue's query (filters
 // on any field, "contains" with ~); the free-text search is the page's proxy model.
-// Thumbnails render in a worker thread (thumbnail.h) and are cached on disk.
+// Thumbnails render in a worker thread (thumbnail.h) and are cached on disk; a new mesh version
+// (seen at refresh()) gets a new one.
 #pragma once
 
 #include <map>
@@ -73,7 +74,7 @@ private:
     std::vector<cat::Filter> filters_;
     std::vector<cat::ArtifactRow> rows_;
     QHash<qint64, QImage> thumbnails_;
-    mutable std::set<qint64> requested_;
+    mutable std::map<qint64, int> requested_;  // artifact -> the mesh version its thumbnail shows
     mutable QThreadPool pool_;
 };
 
