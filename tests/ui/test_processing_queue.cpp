@@ -4,10 +4,12 @@
 // (Running ->) Done and never back; each finished artifact is in the catalogue under the number
 // the curator typed; Cancel on one row gives that row Cancelled (and nothing stored) while the
 // others finish; a group that cannot make a surface (three points) shows Failed with core's
-// message while the others finish; Cancel all leaves no row Waiting or Running and the job ends.
+// message while the others finish; a job that cannot start (its catalogue cannot be made) fails
+// every row with the reason; Cancel all leaves no row Waiting or Running and the job ends.
 // oneTBB (board_fixture.h) names a member emit(): it comes before Qt, whose emit is a macro.
 #include "unit/processing/board_fixture.h"
 
+#include <QFile>
 #include <QFileInfo>
 #include <QSignalSpy>
 #include <QTemporaryDir>
@@ -150,6 +152,26 @@ private slots:
         QVERIFY(c.findArtifact("PQ-3").has_value());
         QVERIFY(!c.findArtifact("PQ-2").has_value());
         QCOMPARE(q.outputFolder(), QString::fromStdString(j.out.string()));
+    }
+
+    void aJobThatCannotStartFailsEveryRowWithItsReason() {
+        // The catalogue would lie under a plain file: the job fails before any artifact.
+        QFile plain(dir_.filePath(QStringLiteral("plain-file")));
+        QVERIFY(plain.open(QIODevice::WriteOnly));
+        plain.close();
+        pipeline::SessionProcessing j = job(QStringLiteral("broken"));
+        j.catalogue = dir_.filePath(QStringLiteral("plain-file/broken.lithocat")).toStdString();
+        ProcessingQueue q;
+        QSignalSpy finishedSpy(&q, &ProcessingQueue::finished);
+        q.start(j, sessionBoard(), proc::groupArtifacts(board().points));
+        QVERIFY(finishedSpy.wait(900000));
+        QCOMPARE(finishedSpy.at(0).at(0).toInt(), 0);
+        QCOMPARE(finishedSpy.at(0).at(1).toInt(), 3);  // failed, not "cancelled": nobody cancelled
+        QCOMPARE(finishedSpy.at(0).at(2).toInt(), 0);
+        for (int r = 0; r < q.rowCount(); ++r) {
+            QCOMPARE(q.rowState(r), RowState::Failed);
+            QVERIFY2(q.rowMessage(r).contains(QLatin1String("plain-file")), qPrintable(q.rowMessage(r)));
+        }
     }
 
     void cancelAllEndsTheJob() {

@@ -131,6 +131,11 @@ void ProcessingQueue::refresh() {
                 row.message = QString::fromStdString(rep.message);
                 row.fraction = 1;
                 if (!rep.announced) rep.announced = true, finishedNow.emplace_back(static_cast<int>(k), rep.ok);
+            } else if (jobOver && !shared_->jobError.empty()) {
+                // The job itself failed (its output folder, its catalogue): not the curator's cancel.
+                row.state = RowState::Failed;
+                row.stage = tr("failed");
+                row.message = QString::fromStdString(shared_->jobError);
             } else if (jobOver) {
                 row.state = RowState::Cancelled;
                 row.stage = tr("cancelled");
