@@ -108,7 +108,14 @@ private slots:
         const synth::BoardScene scene = synth::readBoardScene(c.demoScene().toStdString());
         QCOMPARE(scene.artifacts.size(), std::size_t{2});
 
-        // Calibrate on the spheres.
+        // Calibrate on the spheres. When its end is announced the gantry is free again, so a
+        // slot may start the scan at once (the demo's main window does).
+        State stateAtCalibrationEnd = State::Failed;
+        bool busyAtCalibrationEnd = true;
+        connect(&c, &ScanController::calibrationFinished, this, [&] {
+            stateAtCalibrationEnd = c.state();
+            busyAtCalibrationEnd = c.busy();
+        });
         c.calibrate();
         QCOMPARE(c.state(), State::Calibrating);
         // Asked for while it runs, a scan changes nothing.
@@ -127,6 +134,8 @@ private slots:
             QVERIFY2(m.captured(2).toDouble() < m.captured(1).toDouble(), qPrintable(lines[h]));
         }
         QVERIFY(c.calibrated());
+        QCOMPARE(stateAtCalibrationEnd, State::Connected);
+        QVERIFY(!busyAtCalibrationEnd);
         QVERIFY(QFileInfo::exists(c.calibrationFile()));
         QTRY_COMPARE_WITH_TIMEOUT(c.state(), State::Connected, kLong);
         QVERIFY(points.total > 0);  // the spheres' points streamed too

@@ -253,8 +253,10 @@ void ScanController::calibrate() {
                 if (r_ok) calibrationFile_ = file;
                 for (const QString& l : lines) emit logMessage(l);
                 emit logMessage(r_ok ? tr("Calibration done: %1").arg(file) : tr("Calibration failed; the heads keep their factory calibration."));
-                emit calibrationFinished(r_ok, lines);
+                // Connected before the news: a slot that starts the scan (the demo's) must not
+                // have its Scanning overwritten.
                 setState(State::Connected);
+                emit calibrationFinished(r_ok, lines);
             });
         } catch (const Cancelled&) {
             finish([this] {
