@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
     sim::FaultOptions faults;
     sim::OpticsOptions optics;
     bool noHoming = false;
+    std::string maxTravel;
     app.add_option("--artifacts", artifacts, "Stone tools on the synthetic board")->check(CLI::Range(0, 400));
     app.add_option("--seed", seed, "Seed of the synthetic board");
     app.add_option("--scene", sceneFile, "Scan this board scene file instead (lithoscan-board-scene JSON)");
@@ -65,6 +66,8 @@ int main(int argc, char** argv) {
     app.add_option("--calibration-seed", calibSeed, "Seed of the heads' factory calibration and its deliberate errors (0: exact)");
     app.add_option("--truth", truthFile, "Write the heads' true poses and the optics' parameters to this JSON file");
     app.add_flag("--no-homing", noHoming, "Start unlocked instead of in the homing alarm");
+    app.add_option("--max-travel", maxTravel, "The travel in X,Y mm from the home corner ($130, $131; default 1130,630): "
+                                              "a smaller gantry, whose soft limits a large region exceeds");
     CLI11_PARSE(app, argc, argv);
 
     try {
@@ -92,6 +95,13 @@ int main(int argc, char** argv) {
         sim::MotionOptions mo;
         mo.homingRequired = !noHoming;
         mo.alarmAfter = alarmAfter;
+        if (!maxTravel.empty()) {
+            double tx = 0, ty = 0;
+            if (std::sscanf(maxTravel.c_str(), "%lf,%lf", &tx, &ty) != 2 || tx <= 0 || ty <= 0)
+                throw InvalidArgument("--max-travel wants X,Y in mm, e.g. 600,400");
+            mo.xMax = mo.xMin + tx;
+            mo.yMax = mo.yMin + ty;
+        }
         sim::ProfileCaster caster(mesh, heads.truth, optics, mo.xMin, mo.xMax);
         if (!truthFile.empty()) {
             sim::TruthInfo t{&heads, optics.glassThickness, optics.refractiveIndex, optics.noiseSigma, optics.dropout, {}, sphere, spheres};

@@ -49,6 +49,8 @@ void GrblSim::reset() {
     planner_.clear();
     rx_.clear();
     pendingHomeOk_ = false;
+    if (strayOk_) reply("ok");  // the aborted line's answer comes before the banner
+    strayOk_ = false;
     critical_ = false;
     if (moving) homed_ = false;  // position lost (GRBL's ALARM:3)
     out_("\r\nGrbl 1.1h ['$' for help]\r\n");
@@ -77,7 +79,7 @@ void GrblSim::alarm(int code, bool critical) {
     pendingHomeOk_ = false;
     state_ = State::Alarm;
     critical_ = critical;
-    if (critical) homed_ = false;
+    if (code == 1) homed_ = false;  // a hard limit stops at once: the position is lost
     reply("ALARM:" + std::to_string(code));
     if (critical) reply("[MSG:Reset to continue]");
 }
@@ -100,6 +102,7 @@ void GrblSim::statusReport() {
 }
 
 void GrblSim::realtime(std::uint8_t c) {
+    if (critical_ && c != 0x18) return;  // GRBL loops waiting for a reset and reports nothing
     switch (c) {
         case '?': statusReport(); break;
         case '!':
@@ -126,6 +129,7 @@ void GrblSim::receive(const std::uint8_t* data, std::size_t n) {
             realtime(c);
             continue;
         }
+        if (critical_) continue;  // nothing is read until the reset, which empties the buffer
         if (rx_.size() >= o_.rxBuffer) {
             ++rxOverflows_;  // a real GRBL would lose this byte: the host broke character counting
             std::fprintf(stderr, "lithoscan-gantry-sim: motion receive buffer overflow (the host sent more than %zu bytes ahead)\n", o_.rxBuffer);
@@ -182,7 +186,7 @@ bool GrblSim::processLine(const std::string& raw) {
             return true;
         }
         if (line == "$$") {
-            reply("$20=1");
+            reply("$20=" + std::string(o_.softLimits ? "1" : "0"));
             reply("$21=1");
             reply("$22=" + std::string(o_.homingRequired ? "1" : "0"));
             reply("$110=" + num(o_.maxFeed));
@@ -261,8 +265,11 @@ bool GrblSim::processLine(const std::string& raw) {
     const double sx = planner_.empty() ? x_ : planner_.back().x1, sy = planner_.empty() ? y_ : planner_.back().y1;
     const double tx = hasX ? (absolute_ ? vx : sx + vx) : sx;
     const double ty = hasY ? (absolute_ ? vy : sy + vy) : sy;
-    if (tx < o_.xMin || tx > o_.xMax || ty < o_.yMin || ty > o_.yMax) {
-        alarm(2, false);  // soft limit: nothing moves, position kept; $X unlocks
+    if (o_.softLimits && (tx < o_.xMin || tx > o_.xMax || ty < o_.yMin || ty > o_.yMax)) {
+        // Soft limit (GRBL's limits_soft_check): motion stops (a feed hold, here at once), the
+        // position is kept, and the alarm is critical; the reset then answers this line.
+        alarm(2, true);
+        strayOk_ = true;
         return true;
     }
     plan(Block{sx, sy, tx, ty, std::min(motion == 0 ? o_.seekFeed : feed_, o_.maxFeed) / 60.0});

@@ -2,6 +2,11 @@
 // a controller on a real gantry (banner, ok/error:N, ALARM:N, [MSG:], '?' reports, $H, $X, $J=
 // jogs with cancel, '!' hold, '~' resume, 0x18 reset, soft limits, a 16-block planner behind a
 // 128-byte receive buffer), with trapezoidal moves at the commanded feed and acceleration.
+// Hard and soft limits are critical as in GRBL 1.1 (protocol.c, "critical event"): ALARM:N, then
+// `[MSG:Reset to continue]`, and nothing else (no line is read, no `?` is answered) until 0x18;
+// after the reset the controller is in its alarm lock and needs `$H` or `$X`. A soft limit is
+// raised while the offending line is being parsed, so GRBL answers that line with an `ok` when
+// the reset aborts it, before its banner.
 // Time runs at `speed` times the wall clock. Each move segment is handed to a listener, so the
 // sensor hub triggers its profiles from the encoder path exactly.
 #pragma once
@@ -22,6 +27,7 @@ struct MotionOptions {
     double maxFeed = 12000;      // mm/min
     double seekFeed = 6000;      // mm/min, G0 and homing
     bool homingRequired = true;  // $22=1: alarm at power-on until $H or $X
+    bool softLimits = true;      // $20=1: a target beyond the travel raises ALARM:2
     double alarmAfter = -1;      // s of simulated run time: a hard-limit alarm in the next move
     std::size_t rxBuffer = 128;
     std::size_t plannerBlocks = 16;
@@ -72,7 +78,8 @@ private:
     std::deque<Block> planner_;
     State state_ = State::Alarm;
     bool homed_ = false;
-    bool critical_ = false;   // hard limit: everything but reset is ignored
+    bool critical_ = false;   // hard or soft limit: everything but reset is ignored
+    bool strayOk_ = false;    // the reset answers the line that raised the soft limit
     bool pendingHomeOk_ = false;
     bool alarmFired_ = false;
     bool absolute_ = true;

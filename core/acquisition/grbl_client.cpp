@@ -122,6 +122,7 @@ bool GrblClient::softReset() {
     failAllInFlight("the motion controller was reset before answering");
     queue_.clear();
     sawBanner_ = false;
+    awaitingBanner_ = true;
     statusCount_ = statusRequests_;  // unanswered '?' are dropped by the reset too
     return writeRaw("\x18");
 }
@@ -152,7 +153,9 @@ std::uint64_t GrblClient::send(std::string line) {
 void GrblClient::flushQueue() {
     // Character counting (GRBL 1.1 interface, "streaming protocol"): a line goes out only when
     // it fits what is left of the receive buffer after the lines still unanswered.
-    while (!queue_.empty() && !failure_ && inFlightBytes_ + queue_.front().text.size() <= opt_.rxBufferSize) {
+    // After a reset GRBL flushes its receive buffer once it restarts: nothing goes out before
+    // the banner.
+    while (!queue_.empty() && !failure_ && !awaitingBanner_ && inFlightBytes_ + queue_.front().text.size() <= opt_.rxBufferSize) {
         Line l = std::move(queue_.front());
         queue_.pop_front();
         if (!writeRaw(l.text)) {
@@ -173,8 +176,10 @@ void GrblClient::handleLine(std::string_view line) {
             std::from_chars(line.data() + 6, line.data() + line.size(), r.error);
             r.message = grblErrorText(r.error);
         }
-        if (inFlight_.empty()) {
-            if (pushed_) pushed_(line);  // an answer to nothing we sent (e.g. after our reset)
+        if (inFlight_.empty() || awaitingBanner_) {
+            // An answer to nothing in flight: GRBL 1.1 may answer the line a reset aborted
+            // before its banner. It is ignored, never taken as the next line's answer.
+            if (pushed_) pushed_(line);
             return;
         }
         Line l = std::move(inFlight_.front());
@@ -196,11 +201,20 @@ void GrblClient::handleLine(std::string_view line) {
         int code = 0;
         std::from_chars(line.data() + 6, line.data() + line.size(), code);
         alarm_ = code;
+        if (grblAlarmIsCritical(code)) critical_ = true;
+    } else if (line == "[MSG:Reset to continue]") {
+        critical_ = true;
+        if (!alarm_) alarm_ = 0;
     } else if (line.starts_with("Grbl ")) {
         // A banner: the controller has (re)started and lost whatever was in flight.
         version_ = std::string(line.substr(5, line.find(' ', 5) - 5));
         sawBanner_ = true;
+        awaitingBanner_ = false;
+        critical_ = false;
         failAllInFlight("the motion controller restarted before answering");
+        if (pushed_) pushed_(line);
+        flushQueue();
+        return;
     }
     if (pushed_) pushed_(line);
 }
@@ -290,6 +304,24 @@ std::optional<GrblStatus> GrblClient::queryStatus(milliseconds timeout) {
         if (!pump(std::min(timeLeft(deadline), milliseconds(50)))) return std::nullopt;
     if (statusCount_ == before) return std::nullopt;
     return status_;
+}
+
+GrblFailure GrblClient::resetAfterAlarm(milliseconds timeout) {
+    const auto deadline = Clock::now() + timeout;
+    const int code = alarm_.value_or(0);
+    if (!softReset()) return failure_;
+    while (!sawBanner_ && Clock::now() < deadline)
+        if (!pump(std::min(timeLeft(deadline), milliseconds(50)))) return failure_;
+    if (!sawBanner_)
+        return {GrblFailure::Kind::Timeout, "the motion controller did not restart within " + std::to_string(timeout.count()) +
+                                                " ms after a reset (ALARM:" + std::to_string(code) + ")"};
+    // GRBL restarts in its alarm lock after an alarm: `$X` lifts it (`$H` would move the arm,
+    // which is the curator's decision after a limit was hit).
+    const auto r = command("$X", std::max(milliseconds(1), std::min(opt_.statusTimeout, timeLeft(deadline))));
+    if (!r.ok) return {failure_ ? failure_.kind : GrblFailure::Kind::Error, "unlock after the alarm failed: " + r.message};
+    alarm_.reset();
+    critical_ = false;
+    return {};
 }
 
 GrblFailure GrblClient::unlock() {

@@ -24,6 +24,12 @@ namespace lithoscan::acq {
 // A curator-readable explanation of GRBL's error:N and ALARM:N codes (GRBL 1.1 tables).
 std::string grblErrorText(int code);
 std::string grblAlarmText(int code);
+// A short name for ALARM:N ("hard limit", "soft limit", ...), for messages that name the alarm.
+const char* grblAlarmName(int code) noexcept;
+// GRBL 1.1 halts on a critical event (a hard or soft limit; the list adds 10, a homing
+// failure on a dual axis that some 1.1 builds treat alike): it sends `[MSG:Reset to continue]`
+// and then reads nothing and answers no `?` until a soft reset (0x18).
+bool grblAlarmIsCritical(int code) noexcept;
 
 enum class GrblState : std::uint8_t { Unknown, Idle, Run, Hold, Jog, Alarm, Door, Check, Home, Sleep };
 const char* grblStateName(GrblState s) noexcept;
@@ -109,8 +115,16 @@ public:
     std::size_t linesQueued() const noexcept { return queue_.size(); }
     const std::optional<GrblStatus>& lastStatus() const noexcept { return status_; }
     std::optional<int> alarm() const noexcept { return alarm_; }  // set by ALARM:N until unlock/reset
+    // A critical alarm (ALARM:1, 2 or 10, or `[MSG:Reset to continue]`): the controller answers
+    // nothing until resetAfterAlarm().
+    bool criticalAlarm() const noexcept { return critical_; }
     const GrblFailure& failure() const noexcept { return failure_; }
     void clearAlarm() { alarm_.reset(); }
+    // What GRBL 1.1 requires after an alarm: a soft reset (0x18), its banner (an `ok` for the
+    // line the reset aborted may come first and is ignored), then `$X` for the alarm lock the
+    // controller restarts in. Bounded by `timeout`; the position after a hard limit is still
+    // lost, so the caller homes before trusting it. Failure when any step did not answer.
+    GrblFailure resetAfterAlarm(std::chrono::milliseconds timeout);
 
     // Every line the controller pushes on its own ([MSG:...], [GC:...], ALARM:N, banners, ...).
     void onPushedLine(LineHandler h) { pushed_ = std::move(h); }
@@ -138,6 +152,8 @@ private:
     std::uint64_t statusCount_ = 0, statusRequests_ = 0;
     std::optional<int> alarm_;
     bool sawBanner_ = false;
+    bool awaitingBanner_ = false;  // after our 0x18: answers are stale, lines wait for the banner
+    bool critical_ = false;
     GrblFailure failure_;
     LineHandler pushed_;
 };

@@ -54,9 +54,10 @@ std::string grblErrorText(int code) {
 std::string grblAlarmText(int code) {
     const char* t = nullptr;
     switch (code) {
-        case 1: t = "a limit switch was hit: the gantry stopped at once and its position is lost. "
+        case 1: t = "a limit switch was hit (hard limit): the gantry stopped at once and its position is lost. "
                     "Check that nothing blocks the arm, then home it again"; break;
-        case 2: t = "a move would have left the gantry's travel (soft limit); nothing moved. Unlock and check the scan region"; break;
+        case 2: t = "a move would have left the gantry's travel (soft limit): the gantry stopped and kept its position. "
+                    "Check the scan region against the gantry's travel"; break;
         case 3: t = "the motion controller was reset while moving; the position may be lost. Home the gantry again"; break;
         case 4: t = "probe failure: the probe was not in the expected state before probing"; break;
         case 5: t = "probe failure: the probe did not touch within its travel"; break;
@@ -70,6 +71,19 @@ std::string grblAlarmText(int code) {
     if (!t) return "the motion controller raised alarm " + std::to_string(code);
     return std::string(t) + " (GRBL alarm " + std::to_string(code) + ")";
 }
+
+const char* grblAlarmName(int code) noexcept {
+    switch (code) {
+        case 1: return "hard limit";
+        case 2: return "soft limit";
+        case 3: return "reset while moving";
+        case 4: case 5: return "probe failure";
+        case 6: case 7: case 8: case 9: case 10: return "homing failure";
+        default: return "alarm";
+    }
+}
+
+bool grblAlarmIsCritical(int code) noexcept { return code == 1 || code == 2 || code == 10; }
 
 const char* grblStateName(GrblState s) noexcept {
     switch (s) {

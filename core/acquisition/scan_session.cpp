@@ -304,7 +304,6 @@ struct ScanSession::Impl {
         for (;;) {
             checkStop();
             pumpBoth(milliseconds(2));
-            if (auto a = grbl->alarm()) throw Error("motion controller: homing: " + grblAlarmText(*a));
             if (auto r = grbl->waitReply(id, milliseconds(0))) {
                 if (!r->ok) {
                     if (grbl->failure()) throw LinkLost{grbl->failure().message};
@@ -319,6 +318,9 @@ struct ScanSession::Impl {
     }
 
     void reconnect(const std::string& why) {
+        if (static_cast<int>(stats.reconnects) >= opt.maxReconnects)
+            throw Error("lost the link to the gantry " + std::to_string(stats.reconnects + 1) + " times in this session (" + why +
+                        "): check the cables and the controllers' power. The journal is kept: resume with --resume");
         log("link lost: " + why + "; reconnecting");
         ++stats.reconnects;
         closeLinks();
@@ -391,6 +393,29 @@ struct ScanSession::Impl {
     void pumpBoth(milliseconds t) {
         if (!sensors->pump(t)) throw LinkLost{sensors->failure().message};
         if (!grbl->pump(milliseconds(0))) throw LinkLost{grbl->failure().message};
+        if (auto a = grbl->alarm()) stopOnAlarm(*a);
+    }
+
+    // An alarm stops the scan at once, whatever was waiting: after a critical one (hard or
+    // soft limit) GRBL answers nothing until a reset, so waiting for an `ok` or a status report
+    // would look like a lost link and end in reconnecting and homing into the same alarm.
+    // The controller is reset and unlocked as GRBL requires (0x18, banner, $X), bounded; the
+    // journal stays as it is, resumable. The message names the alarm ("ALARM:2, soft limit")
+    // so that the curator, and the desktop app's advice, know what happened.
+    [[noreturn]] void stopOnAlarm(int code) {
+        const std::string what = code > 0 ? "ALARM:" + std::to_string(code) : std::string("alarm");
+        const std::string text = code > 0 ? grblAlarmText(code) : std::string("the motion controller went into its alarm state");
+        log("motion: " + what + " (" + grblAlarmName(code) + "): stopping the scan");
+        sensors->stop();
+        std::string after;
+        if (auto f = grbl->resetAfterAlarm(opt.alarmResetTimeout)) {
+            after = " The controller could not be reset and unlocked (" + f.message + "): reset it by hand.";
+        } else {
+            after = " The controller was reset and unlocked";
+            after += code == 1 || code == 3 ? "; its position is lost, so the next scan homes it first." : ".";
+        }
+        throw Error("motion controller: " + what + ": " + text + "." + after +
+                    " The journal is kept: after checking the gantry, resume with --resume");
     }
 
     // Returns true when the session was paused (the carriage stood still meanwhile).
@@ -419,8 +444,6 @@ struct ScanSession::Impl {
             checkStop();
             if (handlePause()) lastMove = Clock::now();  // standing still while paused is no stall
             pumpBoth(milliseconds(2));
-            if (auto a = grbl->alarm())
-                throw Error("motion controller: " + grblAlarmText(*a) + ". The journal is kept: after checking the gantry, resume with --resume");
             const bool allAnswered = grbl->bytesInFlight() == 0 && grbl->linesQueued() == 0;
             if (allAnswered && threshold == UINT64_MAX) threshold = grbl->statusRequestsSent();
             if (Clock::now() >= nextPoll) {
@@ -448,7 +471,7 @@ struct ScanSession::Impl {
             if (auto r = grbl->waitReply(id, milliseconds(0))) {
                 if (!r->ok) {
                     if (grbl->failure()) throw LinkLost{grbl->failure().message};
-                    if (auto a = grbl->alarm()) throw Error("motion controller: " + grblAlarmText(*a));
+                    if (auto a = grbl->alarm()) stopOnAlarm(*a);
                     throw Error("motion controller refused a move: " + r->message);
                 }
                 break;

@@ -6,7 +6,9 @@
 //   Disconnected -> Connected -> Homed -> Calibrated -> Scanning <-> Paused -> Done
 //                                                          |  link lost: reconnect with back-off,
 //                                                          |  home again, rescan the open line
-//   any state -> Failed (run() throws lithoscan::Error with the cause in words)
+//                                                          |  (at most maxReconnects times)
+//   any state -> Failed (run() throws lithoscan::Error with the cause in words); a GRBL alarm
+//   fails at once, after resetting and unlocking the controller, naming the alarm (ALARM:N)
 //
 // Calibrated means the hub's factory calibration is in hand (HELLO); the calibration stage
 // that corrects it is core/processing's. A profile lost on the line is recovered by RESEND; one
@@ -40,7 +42,9 @@ struct SessionOptions {
     bool resume = false;          // continue the session in sessionDir
     double scanFeed = 3000;       // mm/min while profiles are taken
     double travelFeed = 6000;     // mm/min between lines
-    std::chrono::seconds reconnectTimeout{30};
+    std::chrono::seconds reconnectTimeout{30};   // per lost link
+    int maxReconnects = 5;        // lost links per run before the session fails (never a loop)
+    std::chrono::milliseconds alarmResetTimeout{5000};  // reset and unlock after an alarm
     int maxLineAttempts = 4;      // scans of one line before the session fails
     std::chrono::milliseconds bannerTimeout{3000};
     std::chrono::seconds homingTimeout{120};

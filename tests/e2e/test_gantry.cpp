@@ -224,15 +224,64 @@ TEST(Gantry, AScanKilledHalfwayResumesToTheSamePoints) {
     EXPECT_EQ(test::slurp(session / "points.ply"), test::slurp(dir / "clean" / "points.ply"));
 }
 
+namespace {
+
+// Issue 16: a critical alarm ends the scan at once, named, with the journal kept. The scan runs
+// under timeout(1): a session that loops reconnecting and homing never ends, and fails here.
+test::CommandResult scanWithin(int seconds, const SimProcess& sim, const std::filesystem::path& session, const std::string& region,
+                               const ScratchDir& dir, const std::string& extra = "") {
+    return runCommand("/usr/bin/timeout", "--kill-after=5 " + std::to_string(seconds) + " '" LITHOSCAN_CLI "' scan --quiet --motion '" +
+                                              sim.motion() + "' --sensors '" + sim.sensors() + "' --session '" + session.string() +
+                                              "' --region " + region + " --pitch 0.5 " + extra,
+                      dir.path());
+}
+
+}  // namespace
+
 TEST(Gantry, AHardLimitAlarmStopsTheScanWithAResumableJournal) {
     ScratchDir dir;
     const Scene scene = makeScene(dir);
     SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40", "--alarm-after", "3"});
     ASSERT_TRUE(sim.ready()) << sim.log();
-    const auto r = scan(sim, dir / "s", scene.region, dir);
+    const auto r = scanWithin(60, sim, dir / "s", scene.region, dir);
     EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
+    EXPECT_NE(r.err.find("ALARM:1"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("hard limit"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("limit switch was hit"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("reconnecting"), std::string::npos) << r.out;
+    EXPECT_FALSE(acq::summariseJournal(dir / "s").complete);
+    // The controller was reset and unlocked: the same simulator, never power-cycled, finishes
+    // the session from its journal (homing first, as the position was lost).
+    const auto resumed = scanWithin(120, sim, dir / "s", scene.region, dir, "--resume");
+    ASSERT_EQ(resumed.exitCode, 0) << resumed.out << resumed.err << sim.log();
+    const auto summary = acq::summariseJournal(dir / "s");
+    EXPECT_TRUE(summary.complete);
+    EXPECT_EQ(summary.profiles, expectedProfiles(dir / "s"));
+}
+
+TEST(Gantry, ARegionBeyondTheTravelEndsAtTheSoftLimitWithTheJournalIntact) {
+    ScratchDir dir;
+    // A gantry whose travel ends at y = 360 on the board: the seventh line (y = 390) is beyond it.
+    SimProcess sim(dir.path(), {"--artifacts", "0", "--speed", "40", "--max-travel", "600,400"});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    const auto session = dir / "beyond";
+    const auto r = scanWithin(60, sim, session, "0,0,400,420", dir);
+    EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
+    EXPECT_NE(r.err.find("ALARM:2"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("soft limit"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("reconnecting"), std::string::npos) << r.out;  // the silence is no lost link
+    // The six lines within the travel are in the journal, complete and readable.
+    const auto summary = acq::summariseJournal(session);
+    EXPECT_FALSE(summary.complete);
+    EXPECT_EQ(summary.linesDone, 6u);
+    EXPECT_EQ(summary.duplicates, 0u);
+    EXPECT_EQ(summary.profiles, expectedProfiles(session) / 7 * 6);
+    // The controller was left reset and unlocked: a region within the travel scans at once.
+    const auto next = scanWithin(60, sim, dir / "within", "0,0,300,100", dir);
+    ASSERT_EQ(next.exitCode, 0) << next.out << next.err << sim.log();
+    EXPECT_TRUE(acq::summariseJournal(dir / "within").complete);
 }
 
 TEST(Gantry, WrongSilentAndGarbageDevicesGiveClearErrors) {

@@ -4,6 +4,7 @@
 // through drops, duplicates and corruption.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <thread>
 
@@ -167,6 +168,40 @@ TEST(GantrySimMotion, SoftLimitsJogCancelAndHardLimits) {
     EXPECT_EQ(alarm.kind, GrblFailure::Kind::Alarm);
     EXPECT_EQ(h.alarm(), 1);
     EXPECT_EQ(h.command("G1 X1 F100", 300ms).ok, false);  // ignored until a reset
+    EXPECT_TRUE(h.criticalAlarm());
+}
+
+// GRBL 1.1's critical event: after a soft limit the controller says `[MSG:Reset to continue]`
+// and answers nothing, not even `?`, until 0x18; then it answers the aborted line with a stray
+// `ok` before its banner and restarts in the alarm lock, which `$X` lifts.
+TEST(GantrySimMotion, ASoftLimitIsCriticalUntilAResetAndTheUnlock) {
+    MotionRig rig;
+    GrblClient c(rig.line);
+    std::vector<std::string> pushed;
+    c.onPushedLine([&](std::string_view l) { pushed.emplace_back(l); });
+    ASSERT_FALSE(c.connect());
+    ASSERT_FALSE(c.home(10s));
+    const auto beyond = c.moveTo(2000, 0, 1000);
+    EXPECT_FALSE(c.waitReply(beyond, 300ms));  // no answer: GRBL waits for the reset
+    EXPECT_EQ(c.alarm(), 2);
+    EXPECT_TRUE(c.criticalAlarm());
+    EXPECT_NE(std::find(pushed.begin(), pushed.end(), "[MSG:Reset to continue]"), pushed.end());
+    EXPECT_FALSE(c.queryStatus(300ms));          // '?' goes unanswered
+    EXPECT_FALSE(c.command("$X", 300ms).ok);     // and so does every line
+    pushed.clear();
+    const auto f = c.resetAfterAlarm(2s);
+    ASSERT_FALSE(f) << f.message;
+    ASSERT_GE(pushed.size(), 2u);
+    EXPECT_EQ(pushed.front(), "ok");             // the aborted line's answer, before the banner, ignored
+    EXPECT_NE(std::find(pushed.begin(), pushed.end(), "[MSG:'$H'|'$X' to unlock]"), pushed.end());
+    EXPECT_FALSE(c.criticalAlarm());
+    const auto st = c.queryStatus(1s);
+    ASSERT_TRUE(st);
+    EXPECT_EQ(st->state, GrblState::Idle);       // unlocked by the $X
+    EXPECT_DOUBLE_EQ(st->mpos[0], -40.0);        // a soft limit keeps the position
+    EXPECT_TRUE(c.command("G1 X10 F3000", 1s).ok);
+    ASSERT_FALSE(c.waitIdle(10s));
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], 10.0);
 }
 
 namespace {
