@@ -49,6 +49,7 @@ void GrblSim::reset() {
     planner_.clear();
     rx_.clear();
     pendingHomeOk_ = false;
+    statusWanted_ = false;
     if (strayOk_) reply("ok");  // the aborted line's answer comes before the banner
     strayOk_ = false;
     critical_ = false;
@@ -96,6 +97,7 @@ void GrblSim::statusReport() {
     }
     const double feed = planner_.empty() || state_ == State::Hold ? 0.0 : planner_.front().feed * 60.0;
     const std::size_t rxFree = o_.rxBuffer > rx_.size() ? o_.rxBuffer - rx_.size() : 0;
+    ++statusReports_;
     out_(std::string("<") + s + "|MPos:" + num(x_) + "," + num(y_) + ",0.000|Bf:" +
          std::to_string(o_.plannerBlocks - std::min(planner_.size(), o_.plannerBlocks)) + "," + std::to_string(rxFree) +
          "|FS:" + std::to_string(static_cast<int>(std::lround(feed))) + ",0>\r\n");
@@ -104,7 +106,10 @@ void GrblSim::statusReport() {
 void GrblSim::realtime(std::uint8_t c) {
     if (critical_ && c != 0x18) return;  // GRBL loops waiting for a reset and reports nothing
     switch (c) {
-        case '?': statusReport(); break;
+        case '?':
+            statusWanted_ = true;
+            ++statusRequests_;
+            break;
         case '!':
             if (state_ == State::Run || state_ == State::Jog) state_ = State::Hold;
             break;
@@ -147,6 +152,21 @@ void GrblSim::processLines() {
         if (nl == std::string::npos) return;
         std::string line = rx_.substr(0, nl);
         if (!line.empty() && line.back() == '\r') line.pop_back();
+        // GRBL stores a line's characters but spaces, control characters and comments; from
+        // the 80th on it flags an overflow and answers error:11 without executing the line.
+        std::size_t kept = 0;
+        bool comment = false;
+        for (const char c : line) {
+            if (c == ';') break;
+            if (comment) comment = c != ')';
+            else if (c == '(') comment = true;
+            else if (static_cast<unsigned char>(c) > ' ') ++kept;
+        }
+        if (kept >= o_.lineBuffer && !critical_) {
+            rx_.erase(0, nl + 1);
+            reply("error:11");
+            continue;
+        }
         if (!processLine(line)) return;  // planner full: the line stays in the buffer
         rx_.erase(0, nl + 1);
     }
@@ -308,6 +328,12 @@ double GrblSim::along(const Block& b, double t) const {
 }
 
 void GrblSim::advance(double dt) {
+    // The main loop serves one report for every '?' that came since the last; none while
+    // homing or halted by a critical alarm.
+    if (statusWanted_ && !pendingHomeOk_ && !critical_) {
+        statusWanted_ = false;
+        statusReport();
+    }
     if (state_ == State::Hold || state_ == State::Alarm) {
         t_ += dt;
         return;

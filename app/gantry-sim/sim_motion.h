@@ -1,12 +1,14 @@
 // The simulator's motion controller: enough of GRBL 1.1 that a GRBL client cannot tell it from
 // a controller on a real gantry (banner, ok/error:N, ALARM:N, [MSG:], '?' reports, $H, $X, $J=
 // jogs with cancel, '!' hold, '~' resume, 0x18 reset, soft limits, a 16-block planner behind a
-// 128-byte receive buffer), with trapezoidal moves at the commanded feed and acceleration.
+// 127-byte receive buffer; lines of more than 79 characters answered error:11), with trapezoidal moves at the commanded feed and acceleration.
 // Hard and soft limits are critical as in GRBL 1.1 (protocol.c, "critical event"): ALARM:N, then
 // `[MSG:Reset to continue]`, and nothing else (no line is read, no `?` is answered) until 0x18;
 // after the reset the controller is in its alarm lock and needs `$H` or `$X`. A soft limit is
 // raised while the offending line is being parsed, so GRBL answers that line with an `ok` when
-// the reset aborts it, before its banner.
+// the reset aborts it, before its banner. `?` only sets a flag that the main loop serves, as in
+// GRBL: requests that arrive before the report is sent get that one report, and none is sent
+// during homing or a critical alarm (the flag stays set until homing ends; a reset clears it).
 // Time runs at `speed` times the wall clock. Each move segment is handed to a listener, so the
 // sensor hub triggers its profiles from the encoder path exactly.
 #pragma once
@@ -29,7 +31,8 @@ struct MotionOptions {
     bool homingRequired = true;  // $22=1: alarm at power-on until $H or $X
     bool softLimits = true;      // $20=1: a target beyond the travel raises ALARM:2
     double alarmAfter = -1;      // s of simulated run time: a hard-limit alarm in the next move
-    std::size_t rxBuffer = 128;
+    std::size_t rxBuffer = 127;      // usable bytes of GRBL's 128-byte serial ring
+    std::size_t lineBuffer = 80;     // GRBL's LINE_BUFFER_SIZE: at most 79 characters a line
     std::size_t plannerBlocks = 16;
 };
 
@@ -52,6 +55,8 @@ public:
     double y() const { return y_; }
     double time() const { return t_; }
     std::uint64_t rxOverflows() const { return rxOverflows_; }
+    std::uint64_t statusRequests() const { return statusRequests_; }
+    std::uint64_t statusReports() const { return statusReports_; }
 
 private:
     enum class State { Idle, Run, Hold, Jog, Alarm, Home };
@@ -85,7 +90,8 @@ private:
     bool absolute_ = true;
     double feed_ = 0;         // modal F, mm/min
     double x_, y_, t_ = 0;
-    std::uint64_t rxOverflows_ = 0;
+    std::uint64_t rxOverflows_ = 0, statusRequests_ = 0, statusReports_ = 0;
+    bool statusWanted_ = false;
 };
 
 }  // namespace lithoscan::sim

@@ -46,6 +46,23 @@ GrblState stateFrom(std::string_view s, int& sub) {
     return GrblState::Unknown;
 }
 
+// A device's words for a message: printable ASCII as it is, anything else as \xNN, so junk
+// from a wrong device never reaches a terminal or a dialog raw.
+std::string printable(std::string_view s) {
+    std::string out;
+    for (const char c : s) {
+        const auto u = static_cast<unsigned char>(c);
+        if (u >= 0x20 && u < 0x7f) {
+            out += c;
+        } else {
+            char b[8];
+            std::snprintf(b, sizeof b, "\\x%02x", u);
+            out += b;
+        }
+    }
+    return out;
+}
+
 std::string fmt(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.3f", std::abs(v) < 5e-4 ? 0.0 : v);
@@ -109,9 +126,20 @@ bool GrblClient::writeRaw(std::string_view bytes) {
 }
 
 bool GrblClient::requestStatus() {
-    if (!writeRaw("?")) return false;
-    ++statusRequests_;
-    return true;
+    lastPoll_ = Clock::now();
+    return writeRaw("?");
+}
+
+bool GrblClient::pollStatus() {
+    if (Clock::now() - lastPoll_ < opt_.statusInterval) return true;
+    return requestStatus();
+}
+
+bool GrblClient::atRest() const noexcept {
+    if (!inFlight_.empty() || !queue_.empty() || !status_ || statusCount_ <= statusAtLastAnswer_) return false;
+    if (status_->state != GrblState::Idle) return false;
+    if (!target_) return true;
+    return std::abs(status_->wpos(0) - target_->first) < 0.002 && std::abs(status_->wpos(1) - target_->second) < 0.002;
 }
 bool GrblClient::feedHold() { return writeRaw("!"); }
 bool GrblClient::cycleStart() { return writeRaw("~"); }
@@ -123,13 +151,14 @@ bool GrblClient::softReset() {
     queue_.clear();
     sawBanner_ = false;
     awaitingBanner_ = true;
-    statusCount_ = statusRequests_;  // unanswered '?' are dropped by the reset too
+    target_.reset();
     return writeRaw("\x18");
 }
 
-void GrblClient::failAllInFlight(const std::string& why) {
+void GrblClient::failAllInFlight(const std::string& why, bool queuedToo) {
     for (const auto& l : inFlight_) recordReply(l.id, GrblReply{false, 0, why});
-    for (const auto& l : queue_) recordReply(l.id, GrblReply{false, 0, why});
+    if (queuedToo)
+        for (const auto& l : queue_) recordReply(l.id, GrblReply{false, 0, why});
     inFlight_.clear();
     inFlightBytes_ = 0;
 }
@@ -143,8 +172,10 @@ std::uint64_t GrblClient::send(std::string line) {
     if (line.find('\n') != std::string::npos || line.find('\r') != std::string::npos)
         throw InvalidArgument("a GRBL line must not contain a newline: " + line);
     line += '\n';
-    if (line.size() > opt_.rxBufferSize) throw InvalidArgument("GRBL line longer than the receive buffer: " + line);
+    if (line.size() > std::min(opt_.maxLineLength, opt_.rxBufferSize))
+        throw InvalidArgument("a GRBL line takes at most " + std::to_string(opt_.maxLineLength - 1) + " characters: " + line);
     const std::uint64_t id = nextId_++;
+    target_.reset();  // only moveTo() knows where the machine will be: $H, jogs, G92 ... do not
     queue_.push_back({id, std::move(line)});
     flushQueue();
     return id;
@@ -185,6 +216,7 @@ void GrblClient::handleLine(std::string_view line) {
         Line l = std::move(inFlight_.front());
         inFlight_.pop_front();
         inFlightBytes_ -= l.text.size();
+        statusAtLastAnswer_ = statusCount_;
         recordReply(l.id, std::move(r));
         flushQueue();
         return;
@@ -209,9 +241,17 @@ void GrblClient::handleLine(std::string_view line) {
         // A banner: the controller has (re)started and lost whatever was in flight.
         version_ = std::string(line.substr(5, line.find(' ', 5) - 5));
         sawBanner_ = true;
-        awaitingBanner_ = false;
         critical_ = false;
-        failAllInFlight("the motion controller restarted before answering");
+        if (awaitingBanner_) {
+            // Our own reset: the lines queued since were held for this banner and go out now.
+            awaitingBanner_ = false;
+            failAllInFlight("the motion controller restarted before answering", false);
+        } else {
+            // The controller restarted by itself: nothing queued is sent into a machine whose
+            // state we no longer know.
+            failAllInFlight("the motion controller restarted before answering");
+            queue_.clear();
+        }
         if (pushed_) pushed_(line);
         flushQueue();
         return;
@@ -284,7 +324,7 @@ GrblFailure GrblClient::connect() {
     if (failure_) return failure_;
     if (!sawBanner_) {
         std::string why = "the device does not answer like a GRBL controller";
-        if (!firstLine.empty()) why += " (it said: '" + firstLine.substr(0, 60) + "')";
+        if (!firstLine.empty()) why += " (it said: '" + printable(firstLine.substr(0, 60)) + "')";
         else if (!partial_.empty()) why += " (it sent bytes that are not text lines)";
         else why += " (no banner within " + std::to_string(opt_.bannerTimeout.count()) + " ms after a reset)";
         return {GrblFailure::Kind::NotGrbl, "motion controller: " + why};
@@ -341,7 +381,9 @@ GrblFailure GrblClient::home(milliseconds timeout) {
 }
 
 std::uint64_t GrblClient::moveTo(double x, double y, double feed) {
-    return send("G90 G1 X" + fmt(x) + " Y" + fmt(y) + " F" + fmt(feed));
+    const auto id = send("G90 G1 X" + fmt(x) + " Y" + fmt(y) + " F" + fmt(feed));
+    target_ = {std::stod(fmt(x)), std::stod(fmt(y))};  // as GRBL reads the words we sent
+    return id;
 }
 
 std::uint64_t GrblClient::jog(double dx, double dy, double feed) {
@@ -350,24 +392,14 @@ std::uint64_t GrblClient::jog(double dx, double dy, double feed) {
 
 GrblFailure GrblClient::waitIdle(milliseconds timeout) {
     const auto deadline = Clock::now() + timeout;
-    auto nextPoll = Clock::now();
     for (;;) {
         if (alarm_) return {GrblFailure::Kind::Alarm, grblAlarmText(*alarm_)};
         if (failure_) return failure_;
-        if (inFlight_.empty() && queue_.empty() && Clock::now() >= nextPoll) {
-            const auto before = statusCount_;
-            if (!requestStatus()) return failure_;
-            nextPoll = Clock::now() + milliseconds(50);
-            while (statusCount_ == before && Clock::now() < deadline)
-                if (!pump(std::min(timeLeft(deadline), milliseconds(50)))) return failure_;
-            if (status_ && statusCount_ != before) {
-                if (status_->state == GrblState::Idle) return {};
-                if (status_->state == GrblState::Alarm)
-                    return {GrblFailure::Kind::Alarm, grblAlarmText(alarm_.value_or(0))};
-            }
-        } else if (!pump(std::min(timeLeft(deadline), milliseconds(20)))) {
-            return failure_;
-        }
+        if (atRest()) return {};
+        if (status_ && status_->state == GrblState::Alarm && statusCount_ > statusAtLastAnswer_)
+            return {GrblFailure::Kind::Alarm, grblAlarmText(alarm_.value_or(0))};
+        if (inFlight_.empty() && queue_.empty() && !pollStatus()) return failure_;
+        if (!pump(std::min(timeLeft(deadline), milliseconds(20)))) return failure_;
         if (Clock::now() >= deadline)
             return {GrblFailure::Kind::Timeout, "the gantry did not come to rest within " +
                                                      std::to_string(timeout.count()) + " ms"};

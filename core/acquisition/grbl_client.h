@@ -2,7 +2,14 @@
 // documentation, github.com/gnea/grbl/wiki/Grbl-v1.1-Interface): banner and reset handling,
 // `ok`/`error:N` per line, `ALARM:N`, `[MSG:...]` and other pushed lines, `?` status reports,
 // homing, unlock, moves, jogging with cancel, feed hold and resume, soft reset, and
-// character-counting streaming against the controller's 128-byte receive buffer.
+// character-counting streaming against the controller's receive buffer: GRBL 1.1's serial ring
+// of 128 bytes holds 127 (one slot tells full from empty), and its line buffer takes at most 79
+// characters and the newline (LINE_BUFFER_SIZE 80: a longer line is answered error:11 and
+// dropped). Status is polled at a fixed rate (GRBL's interface guide: at most 5-10 Hz): GRBL
+// merges `?` that arrive before it has reported, and answers none during homing or a critical
+// alarm, so a report is never taken as the answer to a particular `?`. The machine is at rest
+// when every line was answered, a report that came after the last answer says Idle, and the
+// position is the last move's target.
 //
 // Single-threaded and pumped: pump() reads what arrived, answers the oldest line in flight per
 // `ok`/`error`, and sends queued lines while they fit the receive buffer. Every wait has a
@@ -39,6 +46,7 @@ struct GrblStatus {
     int subState = -1;           // Hold:0/1, Door:0..3
     double mpos[3] = {0, 0, 0};  // machine position, mm (from WPos + WCO when only WPos is sent)
     double wco[3] = {0, 0, 0};   // last work coordinate offset seen
+    double wpos(int axis) const noexcept { return mpos[axis] - wco[axis]; }  // work position
     double feed = 0;             // mm/min
     int plannerFree = -1, rxFree = -1;  // Bf: fields when the controller reports them
     std::string pins;            // Pn: limit/probe/door pins
@@ -63,7 +71,9 @@ struct GrblFailure {
 };
 
 struct GrblOptions {
-    std::size_t rxBufferSize = 128;       // GRBL's serial receive buffer (RX_BUFFER_SIZE)
+    std::size_t rxBufferSize = 127;       // usable bytes of GRBL's 128-byte serial ring (RX_BUFFER_SIZE - 1)
+    std::size_t maxLineLength = 80;       // bytes with the newline (GRBL's LINE_BUFFER_SIZE)
+    std::chrono::milliseconds statusInterval{100};  // '?' at 10 Hz at most
     std::chrono::milliseconds bannerTimeout{3000};
     std::chrono::milliseconds statusTimeout{1000};
     std::chrono::milliseconds writeTimeout{1000};
@@ -81,7 +91,8 @@ public:
     const std::string& version() const noexcept { return version_; }
 
     // Queues a line (without newline) for character-counted streaming; returns its id.
-    // Throws InvalidArgument for lines longer than the receive buffer or with a newline.
+    // Throws InvalidArgument for lines longer than maxLineLength with their newline, or with a
+    // newline inside: the client never makes GRBL drop a line.
     std::uint64_t send(std::string line);
     // Reads and dispatches for up to `timeout` (returns earlier when something was handled).
     // False when the link is down (see failure()).
@@ -93,6 +104,8 @@ public:
 
     // Real-time commands: not queued, not counted, answered by no `ok`.
     bool requestStatus();          // '?'
+    // '?' when statusInterval has passed since the last one: call as often as you like.
+    bool pollStatus();
     bool feedHold();               // '!'
     bool cycleStart();             // '~'
     bool jogCancel();              // 0x85
@@ -104,12 +117,13 @@ public:
     // G90 G1 to (x, y) at `feed` mm/min, streamed; does not wait.
     std::uint64_t moveTo(double x, double y, double feed);
     std::uint64_t jog(double dx, double dy, double feed);   // $J=G91 ...
-    // Waits until every line was answered and the machine reports Idle.
+    // Waits (polling at the fixed rate) until atRest().
     GrblFailure waitIdle(std::chrono::milliseconds timeout);
+    // Every line answered, a status report received after the last answer says Idle, and the
+    // work position is the last G90 move's target (a report from before the move started
+    // cannot pass for its end). Any other line ($H, a jog, G92) and a reset forget the target.
+    bool atRest() const noexcept;
 
-    // '?' requests sent and status reports received: GRBL answers them in order, so report n
-    // answers request n, and a report newer than a given request can be told apart.
-    std::uint64_t statusRequestsSent() const noexcept { return statusRequests_; }
     std::uint64_t statusReportsReceived() const noexcept { return statusCount_; }
     std::size_t bytesInFlight() const noexcept { return inFlightBytes_; }
     std::size_t linesQueued() const noexcept { return queue_.size(); }
@@ -137,7 +151,8 @@ private:
     bool writeRaw(std::string_view bytes);
     void flushQueue();
     void handleLine(std::string_view line);
-    void failAllInFlight(const std::string& why);
+    // Answers every line in flight (and, unless `queuedToo` is false, every queued one) with `why`.
+    void failAllInFlight(const std::string& why, bool queuedToo = true);
     void recordReply(std::uint64_t id, GrblReply reply);
 
     Transport& t_;
@@ -149,7 +164,9 @@ private:
     std::uint64_t nextId_ = 1;
     std::deque<std::pair<std::uint64_t, GrblReply>> replies_;  // recent answers, bounded
     std::optional<GrblStatus> status_;
-    std::uint64_t statusCount_ = 0, statusRequests_ = 0;
+    std::uint64_t statusCount_ = 0, statusAtLastAnswer_ = 0;
+    std::chrono::steady_clock::time_point lastPoll_{};
+    std::optional<std::pair<double, double>> target_;  // last G90 move's target, work frame
     std::optional<int> alarm_;
     bool sawBanner_ = false;
     bool awaitingBanner_ = false;  // after our 0x18: answers are stale, lines wait for the banner

@@ -432,31 +432,26 @@ struct ScanSession::Impl {
         return true;
     }
 
-    // Waits until the moves sent are done and the machine is Idle, pumping the sensor link.
-    // Only a status report answering a '?' sent after every move was acknowledged counts. The
-    // deadline moves with the carriage: it fails only after 15 s without progress.
+    // Waits until the moves sent are done and the machine is at rest (GrblClient::atRest: Idle
+    // in a report newer than the last answer, at the move's target), pumping the sensor link and
+    // polling status at the client's fixed rate; reports are never counted against requests, as
+    // GRBL merges them. The deadline moves with the carriage: it fails only after 15 s without
+    // progress.
     void waitIdle() {
         auto lastMove = Clock::now();
         double lx = 1e300, ly = 1e300;
-        std::uint64_t threshold = UINT64_MAX;
-        auto nextPoll = Clock::now();
         for (;;) {
             checkStop();
             if (handlePause()) lastMove = Clock::now();  // standing still while paused is no stall
             pumpBoth(milliseconds(2));
-            const bool allAnswered = grbl->bytesInFlight() == 0 && grbl->linesQueued() == 0;
-            if (allAnswered && threshold == UINT64_MAX) threshold = grbl->statusRequestsSent();
-            if (Clock::now() >= nextPoll) {
-                nextPoll = Clock::now() + milliseconds(40);
-                if (!grbl->requestStatus()) throw LinkLost{grbl->failure().message};
-            }
+            if (grbl->atRest()) return;
+            if (!grbl->pollStatus()) throw LinkLost{grbl->failure().message};
             if (const auto& st = grbl->lastStatus()) {
                 if (st->mpos[0] != lx || st->mpos[1] != ly) {
                     lx = st->mpos[0];
                     ly = st->mpos[1];
                     lastMove = Clock::now();
                 }
-                if (threshold != UINT64_MAX && grbl->statusReportsReceived() > threshold && st->state == GrblState::Idle) return;
             }
             if (Clock::now() - lastMove > std::chrono::seconds(15)) throw LinkLost{"the gantry reports no progress for 15 s"};
         }

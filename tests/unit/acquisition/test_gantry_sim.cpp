@@ -130,9 +130,9 @@ TEST(GantrySimMotion, BehavesAsGrbl11ForTheClient) {
     EXPECT_EQ(locked.error, 9);
     ASSERT_FALSE(c.home(10s));
     EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], -40.0);
-    // Stream many short moves: character counting keeps the 128-byte buffer from overflowing.
+    // Stream many short moves: character counting keeps the 127 usable bytes from overflowing.
     for (int i = 0; i < 60; ++i) c.moveTo(10.0 + i, 20.0 + (i % 3), 6000);
-    EXPECT_LE(c.bytesInFlight(), 128u);
+    EXPECT_LE(c.bytesInFlight(), 127u);
     ASSERT_FALSE(c.waitIdle(30s));
     EXPECT_EQ(rig.grbl->rxOverflows(), 0u);
     EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], 69.0);
@@ -340,4 +340,59 @@ TEST(GantrySimHeads, TheTruthFileGivesTheCalibrationStageItsAnswer) {
     }
     EXPECT_DOUBLE_EQ(j["calibration_sphere"]["radius"].get<double>(), 12.5);
     EXPECT_DOUBLE_EQ(j["glass"]["refractive_index"].get<double>(), 1.52);
+}
+
+// GRBL 1.1's limits on what it reads: 79 characters a line (error:11 beyond, the line dropped),
+// and a client that never sends such a line.
+TEST(GantrySimMotion, LinesBeyondEightyCharactersAreRefusedAndNeverSent) {
+    MotionRig rig;
+    GrblClient c(rig.line);
+    ASSERT_FALSE(c.connect());
+    ASSERT_FALSE(c.unlock());
+    rig.line.written.clear();
+    const std::string longLine = "G1 X10." + std::string(80, '0') + " F3000";  // 94 characters
+    EXPECT_THROW(c.send(longLine), lithoscan::InvalidArgument);
+    EXPECT_TRUE(rig.line.written.empty());
+    // A host that sends it anyway, as the client did with its 127-character limit:
+    const std::string sent = longLine + "\n";
+    rig.grbl->receive(reinterpret_cast<const std::uint8_t*>(sent.data()), sent.size());
+    rig.grbl->advance(0.02);
+    std::uint8_t buf[256];
+    const auto r = rig.line.read(buf, 0ms);
+    EXPECT_EQ(std::string(reinterpret_cast<const char*>(buf), r.bytes), "error:11\r\n");
+    EXPECT_NEAR(rig.grbl->x(), -40.0, 1e-9);  // not executed
+    // 79 characters and the newline are read and executed.
+    EXPECT_TRUE(c.command("G1X10." + std::string(68, '0') + "F3000", 1s).ok);
+    ASSERT_FALSE(c.waitIdle(10s));
+    EXPECT_NEAR(rig.grbl->x(), 10.0, 1e-9);
+}
+
+// '?' only raises a flag in GRBL: requests that come together get one report, and none comes
+// during homing; the client waits for rest by position and state, not by counting reports.
+TEST(GantrySimMotion, StatusRequestsMergeAndHomingAnswersNone) {
+    MotionRig rig;
+    GrblClient c(rig.line);
+    ASSERT_FALSE(c.connect());
+    ASSERT_FALSE(c.unlock());
+    const auto before = c.statusReportsReceived();
+    for (int i = 0; i < 10; ++i) c.requestStatus();
+    for (int i = 0; i < 5; ++i) c.pump(0ms);
+    EXPECT_EQ(c.statusReportsReceived(), before + 1);
+    EXPECT_EQ(rig.grbl->statusRequests() - rig.grbl->statusReports(), 9u);
+    c.moveTo(300, 200, 6000);
+    ASSERT_FALSE(c.waitIdle(20s));
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], 300.0);
+    // Homing from there takes simulated seconds; '?' meanwhile goes unanswered.
+    const auto home = c.send("$H");
+    const auto during = c.statusReportsReceived();
+    for (int i = 0; i < 32 && !c.waitReply(home, 0ms); ++i) {
+        c.requestStatus();
+        c.pump(0ms);
+        if (!c.waitReply(home, 0ms)) {
+            EXPECT_EQ(c.statusReportsReceived(), during);
+        }
+    }
+    ASSERT_TRUE(c.waitReply(home, 20s));
+    ASSERT_FALSE(c.waitIdle(5s));
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], -40.0);
 }

@@ -1,5 +1,5 @@
 // The GRBL 1.1 motion client (acquisition/grbl_client.h) against a scripted controller:
-// banner and reset, character counting against the 128-byte buffer, ok/error/ALARM, pushed
+// banner and reset, character counting against the 127 usable bytes, ok/error/ALARM, pushed
 // lines, status reports, and a hang-up, all as values a curator can read.
 #include <gtest/gtest.h>
 
@@ -75,13 +75,13 @@ TEST(GrblClient, AWrongDeviceOrSilenceIsNotGrbl) {
     EXPECT_NE(f.message.find("0.9j"), std::string::npos);
 }
 
-TEST(GrblClient, StreamsByCharacterCountingAgainstThe128ByteBuffer) {
+TEST(GrblClient, StreamsByCharacterCountingAgainstThe127UsableBytes) {
     FakeTransport t;  // answers nothing until told
     GrblClient c(t);
     const std::string line = "G1 X100.000 Y20.000";  // 19 characters + newline = 20
     std::vector<std::uint64_t> ids;
     for (int i = 0; i < 10; ++i) ids.push_back(c.send(line));
-    EXPECT_EQ(count(t.written, "\n"), 6u);  // 6 * 20 = 120 <= 128 < 7 * 20
+    EXPECT_EQ(count(t.written, "\n"), 6u);  // 6 * 20 = 120 <= 127 < 7 * 20
     EXPECT_EQ(c.bytesInFlight(), 120u);
     EXPECT_EQ(c.linesQueued(), 4u);
     t.push("ok\r\n");
@@ -223,4 +223,48 @@ TEST(GrblClient, CodesReadAsSentences) {
     EXPECT_NE(grblErrorText(99).find("99"), std::string::npos);
     EXPECT_NE(grblAlarmText(2).find("travel"), std::string::npos);
     EXPECT_NE(grblAlarmText(42).find("42"), std::string::npos);
+}
+
+// After our reset GRBL may answer the line the reset aborted before its banner: that `ok` must
+// not be taken as the answer to the next line.
+TEST(GrblClient, TheStrayOkAfterAResetIsIgnored) {
+    FakeTransport t;
+    bool holdLines = false;
+    t.device = [&](FakeTransport& f, std::string_view s) {
+        for (char c : s) {
+            if (c == '\x18') f.push("ok\r\n\r\nGrbl 1.1h ['$' for help]\r\n");
+            if (c == '?') f.push("<Idle|MPos:0.000,0.000,0.000|FS:0,0>\r\n");
+        }
+        if (s.find("G1") != std::string::npos && holdLines) return;  // in flight, unanswered
+        if (s.back() == '\n') f.push("ok\r\n");
+    };
+    GrblClient c(t, quick());
+    ASSERT_FALSE(c.connect());
+    holdLines = true;
+    const auto a = c.send("G1 X1 F100");
+    c.softReset();
+    EXPECT_FALSE(c.waitReply(a, 50ms)->ok);  // answered by the reset, not by the stray ok
+    const auto b = c.send("G4 P0");          // waits for the banner before it goes out
+    EXPECT_EQ(count(t.written, "G4"), 0u);
+    ASSERT_TRUE(c.waitReply(b, 500ms));
+    EXPECT_TRUE(c.waitReply(b, 0ms)->ok);
+    EXPECT_EQ(count(t.written, "G4"), 1u);
+}
+
+TEST(GrblClient, LinesAreAtMostEightyBytesAndTheBufferIs127) {
+    FakeTransport t;
+    GrblClient c(t);
+    EXPECT_THROW(c.send(std::string(80, 'G')), lithoscan::InvalidArgument);
+    EXPECT_NO_THROW(c.send(std::string(79, 'G')));
+    EXPECT_EQ(GrblOptions{}.rxBufferSize, 127u);
+}
+
+TEST(GrblClient, JunkFromAWrongDeviceIsShownEscaped) {
+    FakeTransport t;
+    t.device = [](FakeTransport& f, std::string_view) { f.push(std::string("\x1b[2J\x07 hi\xff\n")); };
+    GrblClient c(t, quick());
+    const auto f = c.connect();
+    EXPECT_EQ(f.kind, GrblFailure::Kind::NotGrbl);
+    EXPECT_NE(f.message.find("\\x1b[2J\\x07 hi\\xff"), std::string::npos) << f.message;
+    EXPECT_EQ(f.message.find('\x1b'), std::string::npos);
 }
