@@ -3,12 +3,12 @@
 //   - the demo gantry connects, calibrates on its spheres (four heads' residual lines, each
 //     smaller after than before; calibration.json written) and scans its board to Done: the
 //     session's journal is complete, the points came through pointsArrived from heads 0-3 and
-//     lie on the board where the demo laid its tools, and every point taken was handed over by
+//     lie on the board around the demo's tools, and every point taken was handed over by
 //     the time scanFinished is emitted; a pause holds the scan (Paused) and resume goes on;
 //   - a step asked for while another runs changes nothing;
-//   - stop mid-scan gives Stopped and canResume(), the session is listed as unfinished, and
-//     resume() finishes the same session from its journal with exactly as many profiles as an
-//     uninterrupted scan of the same region;
+//   - stop mid-scan (from a pause) gives Stopped and canResume(), the session is listed as
+//     unfinished, and resume() finishes the same session from its journal with exactly as many
+//     profiles as an uninterrupted scan of the same region, the board showing all its points;
 //   - problems on a simulator this test starts itself (demoGantry off): a hard-limit alarm and
 //     a gantry that goes away for good each give problem(message, what to do) naming what
 //     happened, and the controller ends in Failed (resumable), not hung; a link that drops and
@@ -209,8 +209,12 @@ private slots:
         // first half is still there.
         QTRY_VERIFY_WITH_TIMEOUT(fraction > 0.4 || c.state() != State::Scanning, kLong);
         QCOMPARE(c.state(), State::Scanning);
-        c.stop();
+        // Stopped from a pause: the held arm must wake to stop.
+        c.pause();
         QTRY_VERIFY_WITH_TIMEOUT(c.state() != State::Scanning, kLong);
+        QCOMPARE(c.state(), State::Paused);
+        c.stop();
+        QTRY_VERIFY_WITH_TIMEOUT(c.state() != State::Scanning && c.state() != State::Paused, kLong);
         QCOMPARE(c.state(), State::Stopped);
         QVERIFY(c.canResume());
         QVERIFY(!c.busy());

@@ -80,7 +80,7 @@ void ProcessingQueue::start(pipeline::SessionProcessing job, std::shared_ptr<con
         auto& r = shared->reports.at(static_cast<std::size_t>(a.record.group));
         r.finished = true;
         r.ok = a.record.ok;
-        r.cancelled = !a.record.ok && a.record.error.find("cancelled") != std::string::npos;
+        r.cancelled = !a.record.ok && a.record.error == "cancelled";  // core's word for an artifact cancelled alone
         r.fraction = 1;
         r.message = a.record.ok ? std::to_string(a.record.triangles) + " triangles, " + std::to_string(a.record.holesFilled) + " of " +
                                       std::to_string(a.record.holesFound) + " holes filled"
