@@ -33,7 +33,7 @@ std::string clock(double s) {
 struct ScanArgs {
     std::string motion, sensors, session, region;
     double pitch = 0.5;
-    bool resume = false, quiet = false;
+    bool resume = false, quiet = false, noHoming = false;
 };
 
 void runScan(const ScanArgs& a) {
@@ -43,6 +43,7 @@ void runScan(const ScanArgs& a) {
     o.sessionDir = a.session;
     o.pitch = a.pitch;
     o.resume = a.resume;
+    o.noHoming = a.noHoming;
     if (!a.region.empty()) {
         acq::ScanRegion r;
         char extra;
@@ -89,6 +90,9 @@ void addScanCommand(CLI::App& root) {
     cmd->add_option("--region", args->region, "Scan only X0,Y0,X1,Y1 (mm, board frame)");
     cmd->add_option("--pitch", args->pitch, "Distance between profiles and between their samples, mm (0.1 .. 6.4)");
     cmd->add_flag("--resume", args->resume, "Continue the session in --session from its journal");
+    cmd->add_flag("--no-homing", args->noHoming,
+                  "For a controller with homing disabled ($22=0): take the carriage's position at the start as the board's "
+                  "origin (session.json marks the session: its calibration does not survive a power cycle)");
     cmd->add_flag("--quiet", args->quiet, "Print a progress line only when the activity changes");
     cmd->callback([args] { runScan(*args); });
 }

@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
     app.add_option("--dropout", optics.dropout, "Probability of a missing return per sample");
     app.add_option("--calibration-seed", calibSeed, "Seed of the heads' factory calibration and its deliberate errors (0: exact)");
     app.add_option("--truth", truthFile, "Write the heads' true poses and the optics' parameters to this JSON file");
-    app.add_flag("--no-homing", noHoming, "Start unlocked instead of in the homing alarm");
+    app.add_flag("--homing-disabled,--no-homing", noHoming,
+                 "Homing disabled ($22=0, GRBL's default): no $H, no soft limits, the carriage at the board's corner at power-on");
     app.add_option("--max-travel", maxTravel, "The travel in X,Y mm from the home corner ($130, $131; default 1130,630): "
                                               "a smaller gantry, whose soft limits a large region exceeds");
     CLI11_PARSE(app, argc, argv);

@@ -42,6 +42,10 @@ struct Words {
 
 GrblSim::GrblSim(MotionOptions options, Output out) : o_(options), out_(std::move(out)), x_(options.homeX), y_(options.homeY) {
     state_ = o_.homingRequired ? State::Alarm : State::Idle;
+    if (!o_.homingRequired) {
+        o_.softLimits = false;
+        x_ = y_ = 0;
+    }
 }
 
 void GrblSim::reset() {
@@ -50,6 +54,8 @@ void GrblSim::reset() {
     rx_.clear();
     pendingHomeOk_ = false;
     statusWanted_ = false;
+    wco_[0] = wco_[1] = 0;  // GRBL 1.1 clears G92 on a reset
+    wcoChanged_ = true;
     if (strayOk_) reply("ok");  // the aborted line's answer comes before the banner
     strayOk_ = false;
     critical_ = false;
@@ -100,7 +106,14 @@ void GrblSim::statusReport() {
     ++statusReports_;
     out_(std::string("<") + s + "|MPos:" + num(x_) + "," + num(y_) + ",0.000|Bf:" +
          std::to_string(o_.plannerBlocks - std::min(planner_.size(), o_.plannerBlocks)) + "," + std::to_string(rxFree) +
-         "|FS:" + std::to_string(static_cast<int>(std::lround(feed))) + ",0>\r\n");
+         "|FS:" + std::to_string(static_cast<int>(std::lround(feed))) + ",0" +
+         (wcoChanged_ || reportsSinceWco_ >= 10 ? "|WCO:" + num(wco_[0]) + "," + num(wco_[1]) + ",0.000" : std::string()) + ">\r\n");
+    if (wcoChanged_ || reportsSinceWco_ >= 10) {
+        wcoChanged_ = false;
+        reportsSinceWco_ = 0;
+    } else {
+        ++reportsSinceWco_;
+    }
 }
 
 void GrblSim::realtime(std::uint8_t c) {
@@ -183,6 +196,7 @@ bool GrblSim::processLine(const std::string& raw) {
     }
     if (line[0] == '$') {
         if (line == "$H") {
+            if (!o_.homingRequired) { reply("error:5"); return true; }
             if (state_ != State::Idle && state_ != State::Alarm) { reply("error:8"); return true; }
             Block b{x_, y_, o_.homeX, o_.homeY, o_.seekFeed / 60.0};
             b.homing = true;
@@ -259,13 +273,14 @@ bool GrblSim::processLine(const std::string& raw) {
     Words w;
     if (!w.parse(line)) { reply("error:1"); return true; }
     int motion = -1;
-    bool hasX = false, hasY = false;
+    bool hasX = false, hasY = false, g92 = false;
     double vx = 0, vy = 0;
     for (const auto& [c, v] : w.w) {
         if (c == 'G') {
             if (v == 0 || v == 1) motion = static_cast<int>(v);
             else if (v == 90) absolute_ = true;
             else if (v == 91) absolute_ = false;
+            else if (v == 92) g92 = true;
             else if (v == 21 || v == 94 || v == 17 || v == 54) {}
             else { reply("error:20"); return true; }
         } else if (c == 'X') { hasX = true; vx = v; }
@@ -275,6 +290,14 @@ bool GrblSim::processLine(const std::string& raw) {
         else if (c == 'M' || c == 'S' || c == 'N') {}
         else { reply("error:20"); return true; }
     }
+    const double sx = planner_.empty() ? x_ : planner_.back().x1, sy = planner_.empty() ? y_ : planner_.back().y1;
+    if (g92) {  // the parser's current position becomes the given work position
+        if (hasX) wco_[0] = sx - vx;
+        if (hasY) wco_[1] = sy - vy;
+        wcoChanged_ = true;
+        reply("ok");
+        return true;
+    }
     if (!hasX && !hasY) {
         reply("ok");
         return true;
@@ -282,9 +305,8 @@ bool GrblSim::processLine(const std::string& raw) {
     if (motion == -1) motion = 1;
     if (motion == 1 && feed_ <= 0) { reply("error:22"); return true; }
     if (planner_.size() >= o_.plannerBlocks) return false;
-    const double sx = planner_.empty() ? x_ : planner_.back().x1, sy = planner_.empty() ? y_ : planner_.back().y1;
-    const double tx = hasX ? (absolute_ ? vx : sx + vx) : sx;
-    const double ty = hasY ? (absolute_ ? vy : sy + vy) : sy;
+    const double tx = hasX ? (absolute_ ? vx + wco_[0] : sx + vx) : sx;
+    const double ty = hasY ? (absolute_ ? vy + wco_[1] : sy + vy) : sy;
     if (o_.softLimits && (tx < o_.xMin || tx > o_.xMax || ty < o_.yMin || ty > o_.yMax)) {
         // Soft limit (GRBL's limits_soft_check): motion stops (a feed hold, here at once), the
         // position is kept, and the alarm is critical; the reset then answers this line.

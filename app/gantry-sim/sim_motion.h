@@ -28,8 +28,11 @@ struct MotionOptions {
     double accel = 800;          // mm/s^2
     double maxFeed = 12000;      // mm/min
     double seekFeed = 6000;      // mm/min, G0 and homing
-    bool homingRequired = true;  // $22=1: alarm at power-on until $H or $X
-    bool softLimits = true;      // $20=1: a target beyond the travel raises ALARM:2
+    // $22=1: alarm at power-on until $H or $X. $22=0 (GRBL's default): no homing ($H is
+    // error:5), no soft limits (GRBL refuses $20=1 without homing), and the carriage powers on
+    // at the board's corner (0, 0), where the curator put it, with machine position 0, 0.
+    bool homingRequired = true;
+    bool softLimits = true;      // $20=1 (with homing): a target beyond the travel raises ALARM:2
     double alarmAfter = -1;      // s of simulated run time: a hard-limit alarm in the next move
     std::size_t rxBuffer = 127;      // usable bytes of GRBL's 128-byte serial ring
     std::size_t lineBuffer = 80;     // GRBL's LINE_BUFFER_SIZE: at most 79 characters a line
@@ -90,6 +93,9 @@ private:
     bool absolute_ = true;
     double feed_ = 0;         // modal F, mm/min
     double x_, y_, t_ = 0;
+    double wco_[2] = {0, 0};  // work coordinate offset (G92), machine minus work position
+    bool wcoChanged_ = true;  // the next report carries WCO, as GRBL's after a change
+    int reportsSinceWco_ = 0;
     std::uint64_t rxOverflows_ = 0, statusRequests_ = 0, statusReports_ = 0;
     bool statusWanted_ = false;
 };

@@ -1,5 +1,6 @@
 #include "acquisition/grbl_client.h"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -229,7 +230,12 @@ void GrblClient::handleLine(std::string_view line) {
         }
         return;
     }
-    if (line.starts_with("ALARM:")) {
+    if (line.size() > 3 && line[0] == '$' && std::isdigit(static_cast<unsigned char>(line[1]))) {
+        const auto eq = line.find('=');
+        int n = -1;
+        if (eq != std::string_view::npos && std::from_chars(line.data() + 1, line.data() + eq, n).ec == std::errc())
+            settings_[n] = std::string(line.substr(eq + 1));
+    } else if (line.starts_with("ALARM:")) {
         int code = 0;
         std::from_chars(line.data() + 6, line.data() + line.size(), code);
         alarm_ = code;
@@ -362,6 +368,12 @@ GrblFailure GrblClient::resetAfterAlarm(milliseconds timeout) {
     alarm_.reset();
     critical_ = false;
     return {};
+}
+
+std::optional<std::map<int, std::string>> GrblClient::readSettings(milliseconds timeout) {
+    settings_.clear();
+    if (!command("$$", timeout).ok) return std::nullopt;
+    return settings_;
 }
 
 GrblFailure GrblClient::unlock() {

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -114,6 +115,9 @@ public:
     std::optional<GrblStatus> queryStatus(std::chrono::milliseconds timeout);
     GrblFailure home(std::chrono::milliseconds timeout);     // $H, then waits for Idle
     GrblFailure unlock();                                    // $X
+    // `$$`: GRBL prints every setting as "$N=value" and then `ok`. The settings by number, or
+    // nullopt when the controller did not answer within `timeout`.
+    std::optional<std::map<int, std::string>> readSettings(std::chrono::milliseconds timeout);
     // G90 G1 to (x, y) at `feed` mm/min, streamed; does not wait.
     std::uint64_t moveTo(double x, double y, double feed);
     std::uint64_t jog(double dx, double dy, double feed);   // $J=G91 ...
@@ -168,6 +172,7 @@ private:
     std::chrono::steady_clock::time_point lastPoll_{};
     std::optional<std::pair<double, double>> target_;  // last G90 move's target, work frame
     std::optional<int> alarm_;
+    std::map<int, std::string> settings_;  // "$N=value" lines seen
     bool sawBanner_ = false;
     bool awaitingBanner_ = false;  // after our 0x18: answers are stale, lines wait for the banner
     bool critical_ = false;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -89,6 +90,8 @@ struct ScanSession::Impl {
     std::unique_ptr<JournalWriter> journal;
     HelloReply hello;
     bool haveHello = false;
+    std::map<int, std::string> controllerSettings;  // `$$` at connect, kept in the journal's header
+    bool originFromStart = false;                    // no homing: the origin is where the carriage stood
 
     std::map<Key, std::vector<std::uint8_t>> frames;  // PROFILE payloads by place
     std::map<std::int32_t, int> lineOfY;
@@ -263,9 +266,7 @@ struct ScanSession::Impl {
                         hello.deviceId + ": a session must be finished on the gantry that began it");
         setState(SessionState::Connected, "connected: GRBL " + grbl->version() + ", sensor hub " + sensors->hello().deviceId +
                                               " (" + sensors->hello().firmware + ")");
-        // Home: GRBL boots into the homing alarm, and a reconnect may have lost the position.
-        home();
-        setState(SessionState::Homed, "homed");
+        establishOrigin();
         ConfigMessage cfg;
         cfg.pitchUm = plan.pitchUm;
         cfg.lateralStep = plan.lateralStep;
@@ -286,13 +287,80 @@ struct ScanSession::Impl {
                 std::snprintf(b, sizeof b, "%02x", c);
                 hex += b;
             }
+            nlohmann::json settings = nlohmann::json::object();
+            for (const auto& [n, v] : controllerSettings) settings["$" + std::to_string(n)] = v;
             const nlohmann::json h = {{"device_id", hello.deviceId}, {"firmware", hello.firmware}, {"hello_hex", hex},
-                                      {"plan", planJson(plan)}};
+                                      {"plan", planJson(plan)}, {"grbl", grbl->version()}, {"grbl_settings", settings},
+                                      {"origin", originFromStart ? "start position" : "homed"}};
             const std::string s = h.dump();
             journal->append(JournalRecord::Header, std::span(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()));
             journal->sync();
         }
         setState(SessionState::Calibrated, "factory calibration of heads A-D received");
+    }
+
+    bool settingOn(int n) const {
+        const auto it = controllerSettings.find(n);
+        return it != controllerSettings.end() && std::atof(it->second.c_str()) != 0;
+    }
+
+    // Where the board's origin comes from. GRBL homes only with $22=1 (GRBL's default is 0, for
+    // machines without limit switches, and `$H` is then error:5): with homing, `$H` (GRBL boots
+    // into the homing lock, and a reconnect may have lost the position); without, the session
+    // stops and explains unless noHoming asks for the start position as the origin, which a
+    // G92 offset sets (volatile in GRBL 1.1: a reset or power cycle clears it).
+    void establishOrigin() {
+        auto s = grbl->readSettings(milliseconds(3000));
+        if (!s) {
+            if (grbl->failure()) throw LinkLost{grbl->failure().message};
+            throw Error("motion controller: no answer to '$$' (its settings) within 3 s (port " + opt.motionPort + ")");
+        }
+        controllerSettings = std::move(*s);
+        if (!controllerSettings.count(22))
+            throw Error("motion controller: its settings ('$$') have no $22 (homing): is it a GRBL 1.1 controller?");
+        if (settingOn(22)) {
+            if (opt.noHoming) log("homing is enabled on the controller ($22=1): homing anyway, --no-homing is for controllers without it");
+            home();
+            markOrigin("homed");
+            setState(SessionState::Homed, "homed");
+            return;
+        }
+        if (!opt.noHoming)
+            throw Error("motion controller: homing is disabled ($22=0), so the gantry cannot find the board's origin by itself. "
+                        "If it has limit switches, enable homing with $22=1; if not, place the carriage at the board's corner (0, 0) "
+                        "and scan with --no-homing, which takes that position as the origin");
+        if (const auto st = grbl->queryStatus(milliseconds(1000)); st && st->state == GrblState::Alarm)
+            if (auto f = grbl->unlock()) throw Error("motion controller: " + f.message);
+        grbl->clearAlarm();
+        for (const std::string line : {"G21 G90", "G92 X0 Y0"}) {
+            const auto r = grbl->command(line, milliseconds(2000));
+            if (r.ok) continue;
+            if (grbl->failure()) throw LinkLost{grbl->failure().message};
+            throw Error("motion controller refused '" + line + "': " + r.message);
+        }
+        originFromStart = true;
+        markOrigin("start position");
+        log("homing is disabled ($22=0): the carriage's start position is the board's origin (0, 0); session.json says so, "
+            "and the calibration of this session must not be reused after the gantry is switched off");
+        setState(SessionState::Homed, "origin at the start position (no homing)");
+    }
+
+    // session.json says where the origin came from: "homed", or "start position" (no homing),
+    // whose calibration does not survive a power cycle.
+    void markOrigin(const std::string& how) {
+        const auto path = opt.sessionDir / "session.json";
+        nlohmann::json j;
+        {
+            std::ifstream f(path);
+            j = nlohmann::json::parse(f, nullptr, false);
+        }
+        if (j.is_discarded() || !j.is_object()) return;  // openFolder wrote or checked it: nothing to mark on
+        if (j.value("origin", std::string()) == how) return;
+        j["origin"] = how;
+        j["calibration_reusable_after_power_cycle"] = how == "homed";
+        std::ofstream f(path);
+        f << j.dump(2) << "\n";
+        if (!f) throw IoError(path, "cannot write the session description");
     }
 
     // $H while pumping the sensor link too: homing can take many seconds, and a hub link
@@ -318,6 +386,10 @@ struct ScanSession::Impl {
     }
 
     void reconnect(const std::string& why) {
+        if (originFromStart)
+            throw Error("lost the link to the gantry during a scan without homing (" + why + "): the controller's reset took the "
+                        "origin with it. The journal is kept: put the carriage back at the board's corner and resume with "
+                        "--resume --no-homing, or check the cables");
         if (static_cast<int>(stats.reconnects) >= opt.maxReconnects)
             throw Error("lost the link to the gantry " + std::to_string(stats.reconnects + 1) + " times in this session (" + why +
                         "): check the cables and the controllers' power. The journal is kept: resume with --resume");

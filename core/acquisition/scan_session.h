@@ -40,6 +40,13 @@ struct SessionOptions {
     ScanRegion region;            // default: the whole board
     double pitch = 0.5;           // mm
     bool resume = false;          // continue the session in sessionDir
+    // A controller with homing disabled ($22=0, GRBL's default: no limit switches) cannot find
+    // its origin. Without this flag such a session fails before any move, saying so; with it,
+    // the carriage's position at the start is taken as the board's origin (0, 0) by a G92
+    // offset, and session.json says so ("origin": "start position"), so that its calibration
+    // is not reused after the gantry is switched off. A lost link then ends the session: the
+    // origin went with the controller's reset. With homing enabled the flag changes nothing.
+    bool noHoming = false;
     double scanFeed = 3000;       // mm/min while profiles are taken
     double travelFeed = 6000;     // mm/min between lines
     std::chrono::seconds reconnectTimeout{30};   // per lost link

@@ -284,6 +284,53 @@ TEST(Gantry, ARegionBeyondTheTravelEndsAtTheSoftLimitWithTheJournalIntact) {
     EXPECT_TRUE(acq::summariseJournal(dir / "within").complete);
 }
 
+// Issue 16: GRBL's default $22=0 (no limit switches). `scan` sends no $H (GRBL would answer
+// error:5), explains, and proceeds only with --no-homing, from where the carriage stands.
+TEST(Gantry, WithoutHomingTheScanExplainsAndProceedsOnlyWhenAsked) {
+    ScratchDir dir;
+    const Scene scene = makeScene(dir);
+    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40", "--homing-disabled"});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    auto r = scanWithin(60, sim, dir / "refused", scene.region, dir);
+    EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
+    EXPECT_NE(r.err.find("homing is disabled ($22=0)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--no-homing"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("error 5"), std::string::npos) << r.err;  // no $H was sent
+    EXPECT_EQ(acq::summariseJournal(dir / "refused").profiles, 0u);
+
+    const auto session = dir / "unhomed";
+    r = scanWithin(120, sim, session, scene.region, dir, "--no-homing");
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err << sim.log();
+    EXPECT_NE(r.out.find("start position is the board's origin"), std::string::npos) << r.out;
+    const auto summary = acq::summariseJournal(session);
+    EXPECT_TRUE(summary.complete);
+    EXPECT_EQ(summary.profiles, expectedProfiles(session));
+    const auto j = nlohmann::json::parse(test::slurp(session / "session.json"));
+    EXPECT_EQ(j.value("origin", std::string()), "start position");
+    EXPECT_FALSE(j.value("calibration_reusable_after_power_cycle", true));
+    // The journal keeps the controller's settings as read at connect.
+    const auto journal = acq::readJournal(session / "journal.lsj");
+    ASSERT_FALSE(journal.entries.empty());
+    const auto& head = journal.entries.front();
+    ASSERT_EQ(head.type, acq::JournalRecord::Header);
+    const auto header = nlohmann::json::parse(std::string(head.payload.begin(), head.payload.end()));
+    EXPECT_EQ(header["grbl_settings"].value("$22", std::string()), "0");
+    EXPECT_EQ(header.value("origin", std::string()), "start position");
+}
+
+TEST(Gantry, AHomedSessionIsMarkedSo) {
+    ScratchDir dir;
+    SimProcess sim(dir.path(), {"--artifacts", "0", "--speed", "40"});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    // --no-homing on a controller with homing enabled changes nothing: it homes.
+    const auto r = scanWithin(60, sim, dir / "homed", "0,0,100,50", dir, "--no-homing");
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("homing anyway"), std::string::npos) << r.out;
+    const auto j = nlohmann::json::parse(test::slurp(dir / "homed" / "session.json"));
+    EXPECT_EQ(j.value("origin", std::string()), "homed");
+    EXPECT_TRUE(j.value("calibration_reusable_after_power_cycle", false));
+}
+
 TEST(Gantry, WrongSilentAndGarbageDevicesGiveClearErrors) {
     ScratchDir dir;
     SimProcess sim(dir.path(), {"--artifacts", "0"});
