@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
     sim::FaultOptions faults;
     sim::OpticsOptions optics;
     bool noHoming = false;
-    std::string maxTravel;
+    std::string maxTravel, workOffset;
+    int homingDirMask = 0;
     app.add_option("--artifacts", artifacts, "Stone tools on the synthetic board")->check(CLI::Range(0, 400));
     app.add_option("--seed", seed, "Seed of the synthetic board");
     app.add_option("--scene", sceneFile, "Scan this board scene file instead (lithoscan-board-scene JSON)");
@@ -67,6 +68,9 @@ int main(int argc, char** argv) {
     app.add_option("--truth", truthFile, "Write the heads' true poses and the optics' parameters to this JSON file");
     app.add_flag("--homing-disabled,--no-homing", noHoming,
                  "Homing disabled ($22=0, GRBL's default): no $H, no soft limits, the carriage at the board's corner at power-on");
+    app.add_option("--work-offset", workOffset, "A G54 offset X,Y (machine frame, mm) left by another program")->type_name("X,Y");
+    app.add_option("--homing-dir-mask", homingDirMask, "$23: bit 0 homes X, bit 1 homes Y towards the minimum end (default 0: the maximum)")
+        ->check(CLI::Range(0, 7));
     app.add_option("--max-travel", maxTravel, "The travel in X,Y mm from the home corner ($130, $131; default 1130,630): "
                                               "a smaller gantry, whose soft limits a large region exceeds");
     CLI11_PARSE(app, argc, argv);
@@ -96,6 +100,9 @@ int main(int argc, char** argv) {
         sim::MotionOptions mo;
         mo.homingRequired = !noHoming;
         mo.alarmAfter = alarmAfter;
+        mo.homingDirMask = homingDirMask;
+        if (!workOffset.empty() && std::sscanf(workOffset.c_str(), "%lf,%lf", &mo.g54X, &mo.g54Y) != 2)
+            throw InvalidArgument("--work-offset wants X,Y in mm, e.g. -500,-300");
         if (!maxTravel.empty()) {
             double tx = 0, ty = 0;
             if (std::sscanf(maxTravel.c_str(), "%lf,%lf", &tx, &ty) != 2 || tx <= 0 || ty <= 0)

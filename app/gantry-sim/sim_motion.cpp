@@ -40,12 +40,22 @@ struct Words {
 
 }  // namespace
 
-GrblSim::GrblSim(MotionOptions options, Output out) : o_(options), out_(std::move(out)), x_(options.homeX), y_(options.homeY) {
+GrblSim::GrblSim(MotionOptions options, Output out) : o_(options), out_(std::move(out)), x_(options.startX), y_(options.startY) {
     state_ = o_.homingRequired ? State::Alarm : State::Idle;
     if (!o_.homingRequired) {
         o_.softLimits = false;
         x_ = y_ = 0;
     }
+    mOff_[0] = x_;  // machine position 0, 0 where the controller powered on
+    mOff_[1] = y_;
+    g54_[0] = o_.g54X;
+    g54_[1] = o_.g54Y;
+}
+
+bool GrblSim::withinTravel(double bx, double by) const {
+    // GRBL's system_check_travel_limits: machine coordinates within -max_travel..0.
+    const double mx = machine(bx, 0), my = machine(by, 1);
+    return mx <= 1e-9 && mx >= -(o_.xMax - o_.xMin) - 1e-9 && my <= 1e-9 && my >= -(o_.yMax - o_.yMin) - 1e-9;
 }
 
 void GrblSim::reset() {
@@ -54,7 +64,7 @@ void GrblSim::reset() {
     rx_.clear();
     pendingHomeOk_ = false;
     statusWanted_ = false;
-    wco_[0] = wco_[1] = 0;  // GRBL 1.1 clears G92 on a reset
+    g92_[0] = g92_[1] = 0;  // GRBL 1.1 clears G92 on a reset; G54 stays (EEPROM)
     wcoChanged_ = true;
     if (strayOk_) reply("ok");  // the aborted line's answer comes before the banner
     strayOk_ = false;
@@ -78,6 +88,10 @@ void GrblSim::powerGlitch() {
     rx_.clear();
     pendingHomeOk_ = false;
     homed_ = false;
+    mOff_[0] = x_;  // the controller restarts: machine position 0 where the carriage stands
+    mOff_[1] = y_;
+    g92_[0] = g92_[1] = 0;
+    wcoChanged_ = true;
     state_ = o_.homingRequired ? State::Alarm : State::Idle;
 }
 
@@ -104,10 +118,10 @@ void GrblSim::statusReport() {
     const double feed = planner_.empty() || state_ == State::Hold ? 0.0 : planner_.front().feed * 60.0;
     const std::size_t rxFree = o_.rxBuffer > rx_.size() ? o_.rxBuffer - rx_.size() : 0;
     ++statusReports_;
-    out_(std::string("<") + s + "|MPos:" + num(x_) + "," + num(y_) + ",0.000|Bf:" +
+    out_(std::string("<") + s + "|MPos:" + num(machine(x_, 0)) + "," + num(machine(y_, 1)) + ",0.000|Bf:" +
          std::to_string(o_.plannerBlocks - std::min(planner_.size(), o_.plannerBlocks)) + "," + std::to_string(rxFree) +
          "|FS:" + std::to_string(static_cast<int>(std::lround(feed))) + ",0" +
-         (wcoChanged_ || reportsSinceWco_ >= 10 ? "|WCO:" + num(wco_[0]) + "," + num(wco_[1]) + ",0.000" : std::string()) + ">\r\n");
+         (wcoChanged_ || reportsSinceWco_ >= 10 ? "|WCO:" + num(wco(0)) + "," + num(wco(1)) + ",0.000" : std::string()) + ">\r\n");
     if (wcoChanged_ || reportsSinceWco_ >= 10) {
         wcoChanged_ = false;
         reportsSinceWco_ = 0;
@@ -198,7 +212,8 @@ bool GrblSim::processLine(const std::string& raw) {
         if (line == "$H") {
             if (!o_.homingRequired) { reply("error:5"); return true; }
             if (state_ != State::Idle && state_ != State::Alarm) { reply("error:8"); return true; }
-            Block b{x_, y_, o_.homeX, o_.homeY, o_.seekFeed / 60.0};
+            // Towards the switches: the maximum end unless $23 sets the axis's bit.
+            Block b{x_, y_, o_.homingDirMask & 1 ? o_.xMin : o_.xMax, o_.homingDirMask & 2 ? o_.yMin : o_.yMax, o_.seekFeed / 60.0};
             b.homing = true;
             state_ = State::Home;
             plan(b);
@@ -219,16 +234,31 @@ bool GrblSim::processLine(const std::string& raw) {
             reply("ok");
             return true;
         }
+        if (line == "$#") {
+            auto coord = [&](const char* name, double x, double y) { reply(std::string("[") + name + ":" + num(x) + "," + num(y) + ",0.000]"); };
+            coord("G54", g54_[0], g54_[1]);
+            for (const char* n : {"G55", "G56", "G57", "G58", "G59", "G28", "G30"}) coord(n, 0, 0);
+            coord("G92", g92_[0], g92_[1]);
+            reply("[TLO:0.000]");
+            reply("[PRB:0.000,0.000,0.000:0]");
+            reply("ok");
+            return true;
+        }
         if (line == "$$") {
+            reply("$10=1");
+            reply("$13=0");
             reply("$20=" + std::string(o_.softLimits ? "1" : "0"));
             reply("$21=1");
             reply("$22=" + std::string(o_.homingRequired ? "1" : "0"));
+            reply("$23=" + std::to_string(o_.homingDirMask));
+            reply("$27=1.000");
             reply("$110=" + num(o_.maxFeed));
             reply("$111=" + num(o_.maxFeed));
             reply("$120=" + num(o_.accel / 3600.0));
             reply("$121=" + num(o_.accel / 3600.0));
             reply("$130=" + num(o_.xMax - o_.xMin));
             reply("$131=" + num(o_.yMax - o_.yMin));
+            reply("$132=200.000");
             reply("ok");
             return true;
         }
@@ -241,21 +271,23 @@ bool GrblSim::processLine(const std::string& raw) {
             if (state_ != State::Idle && state_ != State::Jog) { reply("error:8"); return true; }
             Words w;
             if (!w.parse(line.substr(3))) { reply("error:16"); return true; }
-            bool rel = false;
-            double tx = x_, ty = y_, f = -1;
+            bool rel = !absolute_, hasJx = false, hasJy = false;
+            double jx = 0, jy = 0, f = -1;
             for (const auto& [c, v] : w.w) {
                 if (c == 'G' && v == 91) rel = true;
-                else if (c == 'G' && (v == 90 || v == 21)) {}
-                else if (c == 'X') tx = v;
-                else if (c == 'Y') ty = v;
+                else if (c == 'G' && v == 90) rel = false;
+                else if (c == 'G' && v == 21) {}
+                else if (c == 'X') { hasJx = true; jx = v; }
+                else if (c == 'Y') { hasJy = true; jy = v; }
                 else if (c == 'F') f = v;
                 else { reply("error:16"); return true; }
             }
             if (f <= 0) { reply("error:22"); return true; }
             if (planner_.size() >= o_.plannerBlocks) return false;
             const double sx = planner_.empty() ? x_ : planner_.back().x1, sy = planner_.empty() ? y_ : planner_.back().y1;
-            if (rel) { tx += sx; ty += sy; }
-            if (tx < o_.xMin || tx > o_.xMax || ty < o_.yMin || ty > o_.yMax) { reply("error:15"); return true; }
+            const double tx = !hasJx ? sx : rel ? sx + jx : jx + wco(0) + mOff_[0];
+            const double ty = !hasJy ? sy : rel ? sy + jy : jy + wco(1) + mOff_[1];
+            if (o_.softLimits && !withinTravel(tx, ty)) { reply("error:15"); return true; }
             Block b{sx, sy, tx, ty, std::min(f, o_.maxFeed) / 60.0};
             b.jog = true;
             plan(b);
@@ -273,7 +305,8 @@ bool GrblSim::processLine(const std::string& raw) {
     Words w;
     if (!w.parse(line)) { reply("error:1"); return true; }
     int motion = -1;
-    bool hasX = false, hasY = false, g92 = false;
+    bool hasX = false, hasY = false, g92 = false, g921 = false;
+    int g10L = -1, g10P = -1;
     double vx = 0, vy = 0;
     for (const auto& [c, v] : w.w) {
         if (c == 'G') {
@@ -281,19 +314,38 @@ bool GrblSim::processLine(const std::string& raw) {
             else if (v == 90) absolute_ = true;
             else if (v == 91) absolute_ = false;
             else if (v == 92) g92 = true;
+            else if (std::abs(v - 92.1) < 1e-9) g921 = true;
+            else if (v == 10) g10L = 0;
             else if (v == 21 || v == 94 || v == 17 || v == 54) {}
             else { reply("error:20"); return true; }
         } else if (c == 'X') { hasX = true; vx = v; }
         else if (c == 'Y') { hasY = true; vy = v; }
         else if (c == 'Z') {}
         else if (c == 'F') { if (v <= 0) { reply("error:4"); return true; } feed_ = v; }
+        else if (c == 'L' && g10L == 0) g10L = static_cast<int>(v);
+        else if (c == 'P' && g10L >= 0) g10P = static_cast<int>(v);
         else if (c == 'M' || c == 'S' || c == 'N') {}
         else { reply("error:20"); return true; }
     }
     const double sx = planner_.empty() ? x_ : planner_.back().x1, sy = planner_.empty() ? y_ : planner_.back().y1;
+    if (g921) {  // G92.1: the G92 offset is cleared
+        g92_[0] = g92_[1] = 0;
+        wcoChanged_ = true;
+        reply("ok");
+        return true;
+    }
     if (g92) {  // the parser's current position becomes the given work position
-        if (hasX) wco_[0] = sx - vx;
-        if (hasY) wco_[1] = sy - vy;
+        if (hasX) g92_[0] = machine(sx, 0) - g54_[0] - vx;
+        if (hasY) g92_[1] = machine(sy, 1) - g54_[1] - vy;
+        wcoChanged_ = true;
+        reply("ok");
+        return true;
+    }
+    if (g10L >= 0) {  // G10 L2 P1: G54 = the given machine position; L20: the current position = the given
+        if (g10L != 2 && g10L != 20) { reply("error:28"); return true; }
+        if (g10P != 0 && g10P != 1) { reply("error:29"); return true; }  // only G54 is simulated
+        if (hasX) g54_[0] = g10L == 2 ? vx : machine(sx, 0) - g92_[0] - vx;
+        if (hasY) g54_[1] = g10L == 2 ? vy : machine(sy, 1) - g92_[1] - vy;
         wcoChanged_ = true;
         reply("ok");
         return true;
@@ -305,9 +357,9 @@ bool GrblSim::processLine(const std::string& raw) {
     if (motion == -1) motion = 1;
     if (motion == 1 && feed_ <= 0) { reply("error:22"); return true; }
     if (planner_.size() >= o_.plannerBlocks) return false;
-    const double tx = hasX ? (absolute_ ? vx + wco_[0] : sx + vx) : sx;
-    const double ty = hasY ? (absolute_ ? vy + wco_[1] : sy + vy) : sy;
-    if (o_.softLimits && (tx < o_.xMin || tx > o_.xMax || ty < o_.yMin || ty > o_.yMax)) {
+    const double tx = hasX ? (absolute_ ? vx + wco(0) + mOff_[0] : sx + vx) : sx;
+    const double ty = hasY ? (absolute_ ? vy + wco(1) + mOff_[1] : sy + vy) : sy;
+    if (o_.softLimits && !withinTravel(tx, ty)) {
         // Soft limit (GRBL's limits_soft_check): motion stops (a feed hold, here at once), the
         // position is kept, and the alarm is critical; the reset then answers this line.
         alarm(2, true);
@@ -386,6 +438,8 @@ void GrblSim::advance(double dt) {
             planner_.pop_front();
             if (homing) {
                 homed_ = true;
+                mOff_[0] = o_.xMax;  // the travel is -max_travel..0 in machine coordinates
+                mOff_[1] = o_.yMax;
                 pendingHomeOk_ = false;
                 state_ = State::Idle;
                 reply("ok");

@@ -9,7 +9,13 @@
 // the reset aborts it, before its banner. `?` only sets a flag that the main loop serves, as in
 // GRBL: requests that arrive before the report is sent get that one report, and none is sent
 // during homing or a critical alarm (the flag stays set until homing ends; a reset clears it).
-// Time runs at `speed` times the wall clock. Each move segment is handed to a listener, so the
+// The machine frame is GRBL's: positions count from where the controller powered on until
+// homing, which sets the homed corner so that the travel runs from -max_travel ($130, $131) to 0
+// whichever way $23 homes (limits.c; HOMING_FORCE_SET_ORIGIN off; the pull-off is not
+// simulated). Work coordinates add G54 (G10 L2/L20, kept across resets as GRBL keeps it in
+// EEPROM) and G92 (cleared by a reset, as in 1.1); `$#` prints them, reports carry WCO. The
+// carriage itself moves in the board frame (-40..1090 x -40..590 by default), which the hub's
+// encoder reports. Time runs at `speed` times the wall clock. Each move segment is handed to a listener, so the
 // sensor hub triggers its profiles from the encoder path exactly.
 #pragma once
 
@@ -23,8 +29,10 @@
 namespace lithoscan::sim {
 
 struct MotionOptions {
-    double xMin = -40, xMax = 1090, yMin = -40, yMax = 590;  // machine travel, mm (board frame)
-    double homeX = -40, homeY = -40;
+    double xMin = -40, xMax = 1090, yMin = -40, yMax = 590;  // the carriage's travel, mm (board frame)
+    double startX = -40, startY = -40;  // where the carriage stands at power-on (board frame)
+    int homingDirMask = 0;              // $23: bit 0 X, bit 1 Y home towards the minimum end
+    double g54X = 0, g54Y = 0;          // a G54 offset left by another program (machine frame)
     double accel = 800;          // mm/s^2
     double maxFeed = 12000;      // mm/min
     double seekFeed = 6000;      // mm/min, G0 and homing
@@ -93,7 +101,11 @@ private:
     bool absolute_ = true;
     double feed_ = 0;         // modal F, mm/min
     double x_, y_, t_ = 0;
-    double wco_[2] = {0, 0};  // work coordinate offset (G92), machine minus work position
+    double mOff_[2] = {0, 0};  // carriage position (board frame) minus machine position
+    double g54_[2] = {0, 0}, g92_[2] = {0, 0};  // work offsets; WCO = G54 + G92
+    double wco(int a) const { return g54_[a] + g92_[a]; }
+    double machine(double board, int a) const { return board - mOff_[a]; }
+    bool withinTravel(double bx, double by) const;  // soft limits, in machine coordinates
     bool wcoChanged_ = true;  // the next report carries WCO, as GRBL's after a change
     int reportsSinceWco_ = 0;
     std::uint64_t rxOverflows_ = 0, statusRequests_ = 0, statusReports_ = 0;

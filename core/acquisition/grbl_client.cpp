@@ -72,7 +72,7 @@ std::string fmt(double v) {
 
 }  // namespace
 
-std::optional<GrblStatus> parseGrblStatus(std::string_view line, const double* lastWco) {
+std::optional<GrblStatus> parseGrblStatus(std::string_view line, const double* lastWco, double scale) {
     if (line.size() < 3 || line.front() != '<' || line.back() != '>') return std::nullopt;
     GrblStatus st;
     st.raw = std::string(line);
@@ -109,7 +109,12 @@ std::optional<GrblStatus> parseGrblStatus(std::string_view line, const double* l
         if (bar == std::string_view::npos) break;
         body.remove_prefix(bar + 1);
     }
-    (void)haveWco;
+    st.wcoInReport = haveWco;
+    for (int i = 0; i < 3; ++i) {
+        st.mpos[i] *= scale;
+        w[i] *= scale;
+        if (haveWco) st.wco[i] *= scale;  // a carried-over WCO is in mm already
+    }
     if (!haveM && haveW)
         for (int i = 0; i < 3; ++i) st.mpos[i] = w[i] + st.wco[i];
     if (!haveM && !haveW) return std::nullopt;
@@ -223,7 +228,7 @@ void GrblClient::handleLine(std::string_view line) {
         return;
     }
     if (line.front() == '<') {
-        if (auto st = parseGrblStatus(line, status_ ? status_->wco : nullptr)) {
+        if (auto st = parseGrblStatus(line, status_ ? status_->wco : nullptr, scale_)) {
             status_ = std::move(*st);
             ++statusCount_;
             if (status_->state == GrblState::Alarm && !alarm_) alarm_ = 0;
@@ -235,6 +240,11 @@ void GrblClient::handleLine(std::string_view line) {
         int n = -1;
         if (eq != std::string_view::npos && std::from_chars(line.data() + 1, line.data() + eq, n).ec == std::errc())
             settings_[n] = std::string(line.substr(eq + 1));
+    } else if (line.size() > 5 && line.front() == '[' && line.back() == ']' && line.find(':') != std::string_view::npos &&
+               (line.starts_with("[G5") || line.starts_with("[G28") || line.starts_with("[G30") || line.starts_with("[G92") ||
+                line.starts_with("[TLO") || line.starts_with("[PRB"))) {
+        const auto colon = line.find(':');
+        offsets_[std::string(line.substr(1, colon - 1))] = std::string(line.substr(colon + 1, line.size() - colon - 2));
     } else if (line.starts_with("ALARM:")) {
         int code = 0;
         std::from_chars(line.data() + 6, line.data() + line.size(), code);
@@ -374,6 +384,12 @@ std::optional<std::map<int, std::string>> GrblClient::readSettings(milliseconds 
     settings_.clear();
     if (!command("$$", timeout).ok) return std::nullopt;
     return settings_;
+}
+
+std::optional<std::map<std::string, std::string>> GrblClient::readOffsets(milliseconds timeout) {
+    offsets_.clear();
+    if (!command("$#", timeout).ok) return std::nullopt;
+    return offsets_;
 }
 
 GrblFailure GrblClient::unlock() {

@@ -47,6 +47,7 @@ struct GrblStatus {
     int subState = -1;           // Hold:0/1, Door:0..3
     double mpos[3] = {0, 0, 0};  // machine position, mm (from WPos + WCO when only WPos is sent)
     double wco[3] = {0, 0, 0};   // last work coordinate offset seen
+    bool wcoInReport = false;    // this report carried WCO (GRBL sends it after a change and every 10-30 reports)
     double wpos(int axis) const noexcept { return mpos[axis] - wco[axis]; }  // work position
     double feed = 0;             // mm/min
     int plannerFree = -1, rxFree = -1;  // Bf: fields when the controller reports them
@@ -55,7 +56,8 @@ struct GrblStatus {
 };
 // Parses "<Idle|MPos:1.000,2.000,0.000|FS:0,0|...>"; nullopt when it is not a status report.
 // `lastWco` supplies the offset for reports that carry WPos only.
-std::optional<GrblStatus> parseGrblStatus(std::string_view line, const double* lastWco = nullptr);
+// `scale` converts the report's units to mm (25.4 when the controller reports inches, $13=1).
+std::optional<GrblStatus> parseGrblStatus(std::string_view line, const double* lastWco = nullptr, double scale = 1.0);
 
 // The answer to one streamed line.
 struct GrblReply {
@@ -118,6 +120,11 @@ public:
     // `$$`: GRBL prints every setting as "$N=value" and then `ok`. The settings by number, or
     // nullopt when the controller did not answer within `timeout`.
     std::optional<std::map<int, std::string>> readSettings(std::chrono::milliseconds timeout);
+    // `$#`: the work coordinate offsets and the like, "[G54:x,y,z]" ... "[G92:x,y,z]", "[TLO:z]",
+    // by name ("G54", "G92", ...) with their text; nullopt without an answer in time.
+    std::optional<std::map<std::string, std::string>> readOffsets(std::chrono::milliseconds timeout);
+    // $13=1: GRBL reports positions and offsets in inches. Reports are converted to mm.
+    void setReportsInInches(bool inches) noexcept { scale_ = inches ? 25.4 : 1.0; }
     // G90 G1 to (x, y) at `feed` mm/min, streamed; does not wait.
     std::uint64_t moveTo(double x, double y, double feed);
     std::uint64_t jog(double dx, double dy, double feed);   // $J=G91 ...
@@ -173,6 +180,8 @@ private:
     std::optional<std::pair<double, double>> target_;  // last G90 move's target, work frame
     std::optional<int> alarm_;
     std::map<int, std::string> settings_;  // "$N=value" lines seen
+    std::map<std::string, std::string> offsets_;  // "[G54:...]" and the like
+    double scale_ = 1.0;
     bool sawBanner_ = false;
     bool awaitingBanner_ = false;  // after our 0x18: answers are stale, lines wait for the banner
     bool critical_ = false;

@@ -91,6 +91,7 @@ struct ScanSession::Impl {
     HelloReply hello;
     bool haveHello = false;
     std::map<int, std::string> controllerSettings;  // `$$` at connect, kept in the journal's header
+    std::map<std::string, std::string> controllerOffsets;  // `$#` at connect, before the session's own frame
     bool originFromStart = false;                    // no homing: the origin is where the carriage stood
 
     std::map<Key, std::vector<std::uint8_t>> frames;  // PROFILE payloads by place
@@ -289,8 +290,10 @@ struct ScanSession::Impl {
             }
             nlohmann::json settings = nlohmann::json::object();
             for (const auto& [n, v] : controllerSettings) settings["$" + std::to_string(n)] = v;
+            nlohmann::json offsets = nlohmann::json::object();
+            for (const auto& [n, v] : controllerOffsets) offsets[n] = v;
             const nlohmann::json h = {{"device_id", hello.deviceId}, {"firmware", hello.firmware}, {"hello_hex", hex},
-                                      {"plan", planJson(plan)}, {"grbl", grbl->version()}, {"grbl_settings", settings},
+                                      {"plan", planJson(plan)}, {"grbl", grbl->version()}, {"grbl_settings", settings}, {"grbl_offsets", offsets},
                                       {"origin", originFromStart ? "start position" : "homed"}};
             const std::string s = h.dump();
             journal->append(JournalRecord::Header, std::span(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()));
@@ -318,9 +321,25 @@ struct ScanSession::Impl {
         controllerSettings = std::move(*s);
         if (!controllerSettings.count(22))
             throw Error("motion controller: its settings ('$$') have no $22 (homing): is it a GRBL 1.1 controller?");
+        auto o = grbl->readOffsets(milliseconds(3000));
+        if (!o) {
+            if (grbl->failure()) throw LinkLost{grbl->failure().message};
+            throw Error("motion controller: no answer to '$#' (its work offsets) within 3 s (port " + opt.motionPort + ")");
+        }
+        controllerOffsets = std::move(*o);
+        grbl->setReportsInInches(settingOn(13));
         if (settingOn(22)) {
             if (opt.noHoming) log("homing is enabled on the controller ($22=1): homing anyway, --no-homing is for controllers without it");
+            const double travelX = setting(130), travelY = setting(131);
+            if (!(travelX > 0 && travelY > 0))
+                throw Error("motion controller: its settings give no travel ($130, $131), so the board cannot be placed in it");
+            if (opt.checkTravel) checkTravel(travelX, travelY);
             home();
+            // After homing the machine frame runs -max_travel..0 and the board's corner is at
+            // boardInset - max_travel, whichever way $23 homed. A G92 offset (volatile: it
+            // leaves the G54 that other programs keep in EEPROM alone) makes the work frame the
+            // board's.
+            setWorkFrame(opt.boardInset - travelX, opt.boardInset - travelY);
             markOrigin("homed");
             setState(SessionState::Homed, "homed");
             return;
@@ -332,17 +351,80 @@ struct ScanSession::Impl {
         if (const auto st = grbl->queryStatus(milliseconds(1000)); st && st->state == GrblState::Alarm)
             if (auto f = grbl->unlock()) throw Error("motion controller: " + f.message);
         grbl->clearAlarm();
-        for (const std::string line : {"G21 G90", "G92 X0 Y0"}) {
-            const auto r = grbl->command(line, milliseconds(2000));
-            if (r.ok) continue;
-            if (grbl->failure()) throw LinkLost{grbl->failure().message};
-            throw Error("motion controller refused '" + line + "': " + r.message);
-        }
+        const auto here = grbl->queryStatus(milliseconds(1000));
+        if (!here) throw Error("motion controller: no status report within 1 s (port " + opt.motionPort + ")");
+        setWorkFrame(here->mpos[0], here->mpos[1]);
         originFromStart = true;
         markOrigin("start position");
         log("homing is disabled ($22=0): the carriage's start position is the board's origin (0, 0); session.json says so, "
             "and the calibration of this session must not be reused after the gantry is switched off");
         setState(SessionState::Homed, "origin at the start position (no homing)");
+    }
+
+    double setting(int n) const {
+        const auto it = controllerSettings.find(n);
+        return it == controllerSettings.end() ? 0.0 : std::atof(it->second.c_str());
+    }
+
+    // Sends `line` and fails unless GRBL answers ok.
+    void commandOrFail(const std::string& line) {
+        const auto r = grbl->command(line, milliseconds(2000));
+        if (r.ok) return;
+        if (grbl->failure()) throw LinkLost{grbl->failure().message};
+        if (auto a = grbl->alarm()) stopOnAlarm(*a);
+        throw Error("motion controller refused '" + line + "': " + r.message);
+    }
+
+    // Makes the board frame the work frame: millimetres, absolute, G54, and a G92 offset that
+    // puts the board's corner at machine position (x0, y0); then checks the WCO GRBL reports
+    // (sent after a change, and every 10-30 reports) against it, within a bound.
+    void setWorkFrame(double x0, double y0) {
+        const auto here = grbl->queryStatus(milliseconds(1000));
+        if (!here) throw Error("motion controller: no status report within 1 s (port " + opt.motionPort + ")");
+        char g92[96];
+        std::snprintf(g92, sizeof g92, "G92 X%.3f Y%.3f", here->mpos[0] - x0, here->mpos[1] - y0);
+        commandOrFail("G21 G90 G54");
+        commandOrFail(g92);
+        const auto deadline = Clock::now() + milliseconds(3000);
+        std::optional<GrblStatus> st;
+        while (Clock::now() < deadline) {
+            st = grbl->queryStatus(milliseconds(500));
+            if (st && st->wcoInReport) break;
+            std::this_thread::sleep_for(milliseconds(50));
+        }
+        if (!st || !st->wcoInReport)
+            throw Error("motion controller: no status report with its work offset (WCO) within 3 s, so the work frame cannot be checked");
+        if (std::abs(st->wco[0] - x0) > 0.01 || std::abs(st->wco[1] - y0) > 0.01) {
+            char b[200];
+            std::snprintf(b, sizeof b, "the work frame did not take: the controller reports WCO %.3f, %.3f instead of %.3f, %.3f", st->wco[0],
+                          st->wco[1], x0, y0);
+            throw Error(std::string("motion controller: ") + b);
+        }
+        char b[160];
+        std::snprintf(b, sizeof b, "work frame: the board's corner is at machine position %.3f, %.3f (WCO checked)", x0, y0);
+        log(b);
+    }
+
+    // Every move of the plan within the travel, in the board frame: -inset .. max_travel - inset.
+    void checkTravel(double travelX, double travelY) const {
+        if (plan.lines.empty()) return;
+        const auto& first = plan.lines.front();
+        const double xLo = static_cast<double>(first.kFirst) * plan.pitch - plan.runup;
+        const double xHi = static_cast<double>(first.kLast) * plan.pitch + plan.runup;
+        double yLo = 1e300, yHi = -1e300;
+        for (const auto& l : plan.lines) {
+            yLo = std::min(yLo, l.yUm * 1e-3);
+            yHi = std::max(yHi, l.yUm * 1e-3);
+        }
+        const double tx0 = -opt.boardInset, tx1 = travelX - opt.boardInset, ty0 = -opt.boardInset, ty1 = travelY - opt.boardInset;
+        if (xLo >= tx0 - 1e-6 && xHi <= tx1 + 1e-6 && yLo >= ty0 - 1e-6 && yHi <= ty1 + 1e-6) return;
+        char b[400];
+        std::snprintf(b, sizeof b,
+                      "the scan region does not fit the gantry's travel: its lines need x %.1f..%.1f mm and y %.1f..%.1f mm on the board, "
+                      "but the controller's travel ($130=%.1f, $131=%.1f mm) covers x %.1f..%.1f and y %.1f..%.1f. "
+                      "Choose a --region within it; nothing was moved",
+                      xLo, xHi, yLo, yHi, travelX, travelY, tx0, tx1, ty0, ty1);
+        throw Error(b);
     }
 
     // session.json says where the origin came from: "homed", or "start position" (no homing),

@@ -47,6 +47,16 @@ struct SessionOptions {
     // is not reused after the gantry is switched off. A lost link then ends the session: the
     // origin went with the controller's reset. With homing enabled the flag changes nothing.
     bool noHoming = false;
+    // The machine frame and the board's: after homing GRBL's machine coordinates run from
+    // -max_travel ($130, $131) to 0, whatever $23 and the offsets another program left. The
+    // board's corner (0, 0) is `boardInset` mm inside the travel's minimum end (DESIGN.md
+    // section 5: the travel is -40..1090 x -40..590 on the board). The session plans in the
+    // board frame and moves in a work frame it sets itself (G21 G90 G54, G92), verified from
+    // the controller's WCO.
+    double boardInset = 40;
+    // The scan's moves are checked against the travel before any move, with a message when the
+    // board does not fit. Off only to test the controller's own soft limits (ALARM:2).
+    bool checkTravel = true;
     double scanFeed = 3000;       // mm/min while profiles are taken
     double travelFeed = 6000;     // mm/min between lines
     std::chrono::seconds reconnectTimeout{30};   // per lost link

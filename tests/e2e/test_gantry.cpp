@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <future>
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -260,28 +261,95 @@ TEST(Gantry, AHardLimitAlarmStopsTheScanWithAResumableJournal) {
     EXPECT_EQ(summary.profiles, expectedProfiles(dir / "s"));
 }
 
+// A region beyond the travel ($130, $131) is refused before anything moves, in words.
+TEST(Gantry, ARegionBeyondTheTravelIsRefusedBeforeAnyMove) {
+    ScratchDir dir;
+    SimProcess sim(dir.path(), {"--artifacts", "0", "--speed", "40", "--max-travel", "600,400"});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    const auto r = scanWithin(60, sim, dir / "beyond", "0,0,400,420", dir);
+    EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
+    EXPECT_NE(r.err.find("does not fit the gantry's travel"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("$131=400.0"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("ALARM"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("homed"), std::string::npos) << r.out;  // not even homing
+}
+
+// The controller's own soft limit, with the session's check off (a controller whose $130 is
+// wrong would get there): ALARM:2 ends the scan at once, named, the journal intact.
 TEST(Gantry, ARegionBeyondTheTravelEndsAtTheSoftLimitWithTheJournalIntact) {
     ScratchDir dir;
     // A gantry whose travel ends at y = 360 on the board: the seventh line (y = 390) is beyond it.
     SimProcess sim(dir.path(), {"--artifacts", "0", "--speed", "40", "--max-travel", "600,400"});
     ASSERT_TRUE(sim.ready()) << sim.log();
-    const auto session = dir / "beyond";
-    const auto r = scanWithin(60, sim, session, "0,0,400,420", dir);
-    EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
-    EXPECT_NE(r.err.find("ALARM:2"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("soft limit"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
-    EXPECT_EQ(r.out.find("reconnecting"), std::string::npos) << r.out;  // the silence is no lost link
+    acq::SessionOptions o;
+    o.motionPort = sim.motion();
+    o.sensorsPort = sim.sensors();
+    o.sessionDir = dir / "beyond";
+    o.region = {0, 0, 400, 420};
+    o.checkTravel = false;
+    std::vector<std::string> logLines;
+    auto failure = std::async(std::launch::async, [&]() -> std::string {
+        acq::ScanSession session(o);
+        session.onLog([&](std::string_view l) { logLines.emplace_back(l); });
+        try {
+            session.run();
+        } catch (const Error& e) {
+            return e.what();
+        }
+        return "the session completed";
+    });
+    // A session that reconnects and homes into the alarm for ever never gets here.
+    ASSERT_EQ(failure.wait_for(std::chrono::seconds(60)), std::future_status::ready) << sim.log();
+    const std::string why = failure.get();
+    EXPECT_NE(why.find("ALARM:2"), std::string::npos) << why;
+    EXPECT_NE(why.find("soft limit"), std::string::npos) << why;
+    EXPECT_NE(why.find("--resume"), std::string::npos) << why;
+    for (const auto& l : logLines) EXPECT_EQ(l.find("reconnecting"), std::string::npos) << l;  // the silence is no lost link
     // The six lines within the travel are in the journal, complete and readable.
-    const auto summary = acq::summariseJournal(session);
+    const auto summary = acq::summariseJournal(o.sessionDir);
     EXPECT_FALSE(summary.complete);
     EXPECT_EQ(summary.linesDone, 6u);
     EXPECT_EQ(summary.duplicates, 0u);
-    EXPECT_EQ(summary.profiles, expectedProfiles(session) / 7 * 6);
+    EXPECT_EQ(summary.profiles, expectedProfiles(o.sessionDir) / 7 * 6);
     // The controller was left reset and unlocked: a region within the travel scans at once.
     const auto next = scanWithin(60, sim, dir / "within", "0,0,300,100", dir);
     ASSERT_EQ(next.exitCode, 0) << next.out << next.err << sim.log();
     EXPECT_TRUE(acq::summariseJournal(dir / "within").complete);
+}
+
+// Scans succeed whatever work offset the controller had and whichever way it homes: the session
+// sets and checks its own work frame, and the points are the same, bit for bit.
+TEST(Gantry, ScansAreTheSameWhateverOffsetOrHomingDirectionTheControllerHad) {
+    ScratchDir dir;
+    const Scene scene = makeScene(dir);
+    {
+        SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40"});
+        ASSERT_TRUE(sim.ready()) << sim.log();
+        ASSERT_EQ(scanWithin(120, sim, dir / "clean", scene.region, dir).exitCode, 0);
+    }
+    struct Case {
+        const char* name;
+        std::vector<std::string> args;
+    };
+    for (const Case& c : {Case{"offset", {"--work-offset", "-612.5,-233.25"}}, Case{"min-homing", {"--homing-dir-mask", "3", "--work-offset", "100,50"}}}) {
+        std::vector<std::string> args = {"--scene", scene.file, "--speed", "40"};
+        args.insert(args.end(), c.args.begin(), c.args.end());
+        SimProcess sim(dir.path(), args);
+        ASSERT_TRUE(sim.ready()) << sim.log();
+        const auto session = dir / c.name;
+        const auto r = scanWithin(120, sim, session, scene.region, dir);
+        ASSERT_EQ(r.exitCode, 0) << c.name << r.out << r.err << sim.log();
+        EXPECT_NE(r.out.find("work frame: the board's corner is at machine position -1090.000, -590.000 (WCO checked)"), std::string::npos)
+            << c.name << r.out;
+        EXPECT_EQ(test::slurp(session / "points.ply"), test::slurp(dir / "clean" / "points.ply")) << c.name;
+        // The journal keeps the settings and the offsets the controller had when we came.
+        const auto journal = acq::readJournal(session / "journal.lsj");
+        ASSERT_FALSE(journal.entries.empty());
+        const auto header = nlohmann::json::parse(std::string(journal.entries.front().payload.begin(), journal.entries.front().payload.end()));
+        EXPECT_EQ(header["grbl_offsets"].value("G54", std::string()), c.args[c.args.size() - 1] == "100,50" ? "100.000,50.000,0.000" : "-612.500,-233.250,0.000")
+            << header.dump();
+        EXPECT_EQ(header["grbl_settings"].value("$130", std::string()), "1130.000");
+    }
 }
 
 // Issue 16: GRBL's default $22=0 (no limit switches). `scan` sends no $H (GRBL would answer

@@ -129,14 +129,20 @@ TEST(GantrySimMotion, BehavesAsGrbl11ForTheClient) {
     const auto locked = c.command("G1 X10 F1000", 1s);
     EXPECT_EQ(locked.error, 9);
     ASSERT_FALSE(c.home(10s));
-    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], -40.0);
+    // GRBL's machine frame after homing ($23=0: the switches at the maximum end): 0 at home,
+    // -max_travel at the other end. The carriage is at the board frame's 1090, 590.
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], 0.0);
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[1], 0.0);
+    EXPECT_NEAR(rig.grbl->x(), 1090.0, 1e-9);
+    ASSERT_TRUE(c.command("G92 X1090 Y590", 1s).ok);  // the board frame as the work frame
     // Stream many short moves: character counting keeps the 127 usable bytes from overflowing.
     for (int i = 0; i < 60; ++i) c.moveTo(10.0 + i, 20.0 + (i % 3), 6000);
     EXPECT_LE(c.bytesInFlight(), 127u);
     ASSERT_FALSE(c.waitIdle(30s));
     EXPECT_EQ(rig.grbl->rxOverflows(), 0u);
-    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], 69.0);
-    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[1], 22.0);
+    EXPECT_DOUBLE_EQ(c.lastStatus()->wpos(0), 69.0);
+    EXPECT_DOUBLE_EQ(c.lastStatus()->wpos(1), 22.0);
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], 69.0 - 1090.0);
     EXPECT_NEAR(rig.grbl->x(), 69.0, 1e-9);
 }
 
@@ -144,14 +150,15 @@ TEST(GantrySimMotion, SoftLimitsJogCancelAndHardLimits) {
     MotionRig rig;
     GrblClient c(rig.line);
     ASSERT_FALSE(c.connect());
-    ASSERT_FALSE(c.unlock());
-    EXPECT_EQ(c.command("$J=G91 X5000 Y0 F1000", 1s).error, 15);  // jog past the travel
-    const auto jog = c.jog(500, 0, 600);
+    ASSERT_FALSE(c.home(10s));
+    EXPECT_EQ(c.command("$J=G91 X-5000 Y0 F1000", 1s).error, 15);  // jog past the travel
+    EXPECT_EQ(c.command("$J=G91 X10 Y0 F1000", 1s).error, 15);     // beyond machine 0, the home end
+    const auto jog = c.jog(-500, 0, 600);
     ASSERT_TRUE(c.waitReply(jog, 1s));
     for (int i = 0; i < 20; ++i) c.pump(0ms);
     c.jogCancel();
     ASSERT_FALSE(c.waitIdle(5s));
-    EXPECT_LT(c.lastStatus()->mpos[0], 400.0);  // stopped well before the jog's end
+    EXPECT_GT(c.lastStatus()->mpos[0], -400.0);  // stopped well before the jog's end
     c.moveTo(2000, 0, 1000);                    // soft limit
     const auto f = c.waitIdle(2s);
     EXPECT_EQ(f.kind, GrblFailure::Kind::Alarm);
@@ -162,8 +169,8 @@ TEST(GantrySimMotion, SoftLimitsJogCancelAndHardLimits) {
     MotionRig hard(o);
     GrblClient h(hard.line);
     ASSERT_FALSE(h.connect());
-    ASSERT_FALSE(h.unlock());
-    h.moveTo(800, 0, 3000);
+    ASSERT_FALSE(h.home(20s));
+    h.moveTo(-800, 0, 3000);
     const auto alarm = h.waitIdle(20s);
     EXPECT_EQ(alarm.kind, GrblFailure::Kind::Alarm);
     EXPECT_EQ(h.alarm(), 1);
@@ -198,10 +205,10 @@ TEST(GantrySimMotion, ASoftLimitIsCriticalUntilAResetAndTheUnlock) {
     const auto st = c.queryStatus(1s);
     ASSERT_TRUE(st);
     EXPECT_EQ(st->state, GrblState::Idle);       // unlocked by the $X
-    EXPECT_DOUBLE_EQ(st->mpos[0], -40.0);        // a soft limit keeps the position
-    EXPECT_TRUE(c.command("G1 X10 F3000", 1s).ok);
+    EXPECT_DOUBLE_EQ(st->mpos[0], 0.0);          // a soft limit keeps the position
+    EXPECT_TRUE(c.command("G1 X-10 F3000", 1s).ok);
     ASSERT_FALSE(c.waitIdle(10s));
-    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], 10.0);
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], -10.0);
 }
 
 namespace {
@@ -348,7 +355,7 @@ TEST(GantrySimMotion, LinesBeyondEightyCharactersAreRefusedAndNeverSent) {
     MotionRig rig;
     GrblClient c(rig.line);
     ASSERT_FALSE(c.connect());
-    ASSERT_FALSE(c.unlock());
+    ASSERT_FALSE(c.home(10s));
     rig.line.written.clear();
     const std::string longLine = "G1 X10." + std::string(80, '0') + " F3000";  // 94 characters
     EXPECT_THROW(c.send(longLine), lithoscan::InvalidArgument);
@@ -360,11 +367,11 @@ TEST(GantrySimMotion, LinesBeyondEightyCharactersAreRefusedAndNeverSent) {
     std::uint8_t buf[256];
     const auto r = rig.line.read(buf, 0ms);
     EXPECT_EQ(std::string(reinterpret_cast<const char*>(buf), r.bytes), "error:11\r\n");
-    EXPECT_NEAR(rig.grbl->x(), -40.0, 1e-9);  // not executed
+    EXPECT_NEAR(rig.grbl->x(), 1090.0, 1e-9);  // not executed
     // 79 characters and the newline are read and executed.
-    EXPECT_TRUE(c.command("G1X10." + std::string(68, '0') + "F3000", 1s).ok);
+    EXPECT_TRUE(c.command("G1X-10." + std::string(67, '0') + "F3000", 1s).ok);
     ASSERT_FALSE(c.waitIdle(10s));
-    EXPECT_NEAR(rig.grbl->x(), 10.0, 1e-9);
+    EXPECT_NEAR(rig.grbl->x(), 1080.0, 1e-9);
 }
 
 // '?' only raises a flag in GRBL: requests that come together get one report, and none comes
@@ -373,15 +380,15 @@ TEST(GantrySimMotion, StatusRequestsMergeAndHomingAnswersNone) {
     MotionRig rig;
     GrblClient c(rig.line);
     ASSERT_FALSE(c.connect());
-    ASSERT_FALSE(c.unlock());
+    ASSERT_FALSE(c.home(10s));
     const auto before = c.statusReportsReceived();
     for (int i = 0; i < 10; ++i) c.requestStatus();
     for (int i = 0; i < 5; ++i) c.pump(0ms);
     EXPECT_EQ(c.statusReportsReceived(), before + 1);
     EXPECT_EQ(rig.grbl->statusRequests() - rig.grbl->statusReports(), 9u);
-    c.moveTo(300, 200, 6000);
+    c.moveTo(-300, -200, 6000);
     ASSERT_FALSE(c.waitIdle(20s));
-    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], 300.0);
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], -300.0);
     // Homing from there takes simulated seconds; '?' meanwhile goes unanswered.
     const auto home = c.send("$H");
     const auto during = c.statusReportsReceived();
@@ -394,5 +401,5 @@ TEST(GantrySimMotion, StatusRequestsMergeAndHomingAnswersNone) {
     }
     ASSERT_TRUE(c.waitReply(home, 20s));
     ASSERT_FALSE(c.waitIdle(5s));
-    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], -40.0);
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], 0.0);
 }

@@ -268,3 +268,19 @@ TEST(GrblClient, JunkFromAWrongDeviceIsShownEscaped) {
     EXPECT_NE(f.message.find("\\x1b[2J\\x07 hi\\xff"), std::string::npos) << f.message;
     EXPECT_EQ(f.message.find('\x1b'), std::string::npos);
 }
+
+// $13=1: GRBL reports positions and offsets in inches; the client reads them in millimetres.
+TEST(GrblClient, ReportsInInchesAreReadInMillimetres) {
+    const auto s = parseGrblStatus("<Idle|MPos:1.000,-2.000,0.000|FS:0,0|WCO:0.500,0.000,0.000>", nullptr, 25.4);
+    ASSERT_TRUE(s);
+    EXPECT_DOUBLE_EQ(s->mpos[0], 25.4);
+    EXPECT_DOUBLE_EQ(s->mpos[1], -50.8);
+    EXPECT_TRUE(s->wcoInReport);
+    EXPECT_DOUBLE_EQ(s->wpos(0), 12.7);
+    // WPos only, with the last WCO (already in mm).
+    const double wco[3] = {12.7, 0, 0};
+    const auto w = parseGrblStatus("<Run|WPos:1.000,0.000,0.000|FS:100,0>", wco, 25.4);
+    ASSERT_TRUE(w);
+    EXPECT_FALSE(w->wcoInReport);
+    EXPECT_DOUBLE_EQ(w->mpos[0], 38.1);
+}
