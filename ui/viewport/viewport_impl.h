@@ -56,6 +56,7 @@ struct VtkViewport::Impl {
     // which is twice the last paint's duration (at least 16 ms, at most 250 ms), so that
     // painting never takes more than about half of the UI thread whatever a frame costs.
     std::size_t pointBudget = VtkViewport::kDefaultPointBudget;
+    bool adaptiveBudget = true;
     QTimer renderTimer;          // single shot: the deferred update()
     QElapsedTimer sinceFrame;    // since the last paint started
     double lastPaintMs = 0;

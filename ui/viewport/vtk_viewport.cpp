@@ -230,6 +230,16 @@ void VtkViewport::paintGL() {
     state->Reset();  // Qt changed GL behind VTK's cache: read it again
     state->Push();
     state->vtkglDepthFunc(GL_LEQUAL);  // Qt leaves GL_LESS, VTK expects GL_LEQUAL
+    if (d_->adaptiveBudget && d_->lastPaintMs > 0 && d_->pointsDrawn > 0) {
+        // The last frame drew its whole budget in lastPaintMs: scale towards the target frame.
+        // A dead band keeps the drawn set (and the chunks' index buffers) still while frames
+        // are near the target.
+        const double scale = std::clamp(kTargetFrameMs / std::max(d_->lastPaintMs, 1.0), 0.5, 2.0);
+        if (scale < 0.8 || (scale > 1.25 && d_->pointsDrawn >= d_->pointBudget)) {
+            const double next = static_cast<double>(d_->pointBudget) * scale;
+            d_->pointBudget = static_cast<std::size_t>(std::clamp(next, 20'000.0, 100'000'000.0));
+        }
+    }
     d_->pointsDrawn = applyPointBudget(d_->clouds, d_->pointBudget);
     window->Render();
     state->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
@@ -286,8 +296,17 @@ void VtkViewport::setBackground(const QColor& colour) {
 
 void VtkViewport::setPointBudget(std::size_t points) {
     d_->pointBudget = points;
+    d_->adaptiveBudget = false;
     render();
 }
+
+void VtkViewport::setAdaptivePointBudget(bool adaptive) {
+    d_->adaptiveBudget = adaptive;
+    if (adaptive && d_->pointBudget == 0) d_->pointBudget = kDefaultPointBudget;
+    render();
+}
+
+bool VtkViewport::adaptivePointBudget() const noexcept { return d_->adaptiveBudget; }
 std::size_t VtkViewport::pointBudget() const noexcept { return d_->pointBudget; }
 std::size_t VtkViewport::pointsDrawnLastFrame() const noexcept { return d_->pointsDrawn; }
 

@@ -73,12 +73,18 @@ public:
 
     // At most this many points of all the clouds are drawn per frame (0: no bound): past it each
     // chunk of each cloud draws the same fraction of its drawn set, a uniform sample (see
-    // PointStreamActor). A paint runs on the UI thread, and Mesa llvmpipe draws about 2-4 M points
-    // a second on two cores, so the default keeps a frame near 50 ms or less; the clouds' own
-    // display budgets still choose which points may be drawn at all.
+    // PointStreamActor). A paint runs on the UI thread, so what it draws bounds the UI's stalls.
+    // By default the budget adapts to the machine: before each frame it is scaled by the last
+    // frame's time against kTargetFrameMs (at most halved or doubled a frame), so that Mesa
+    // llvmpipe on two cores (about 2-4 M points a second) draws some 100k points a frame and a
+    // GPU soon draws every point. setPointBudget fixes it instead; setAdaptivePointBudget(true)
+    // lets it adapt again from there.
     static constexpr std::size_t kDefaultPointBudget = 100'000;
+    static constexpr double kTargetFrameMs = 30.0;
     void setPointBudget(std::size_t points);
-    std::size_t pointBudget() const noexcept;
+    void setAdaptivePointBudget(bool adaptive);
+    bool adaptivePointBudget() const noexcept;
+    std::size_t pointBudget() const noexcept;  // the budget of the last frame drawn
     std::size_t pointsDrawnLastFrame() const noexcept;
 
     void setInteractionMode(InteractionMode mode);  // TopDown also turns the camera to Top
