@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
     std::uint64_t seed = 1, calibSeed = 7;
     std::string sceneFile, motionLink, sensorsLink, truthFile;
     std::vector<std::string> sphereAt;
-    double speed = 1.0, disconnectAfter = -1, alarmAfter = -1;
+    double speed = 1.0, disconnectAfter = -1, alarmAfter = -1, resetAfter = -1;
     sim::FaultOptions faults;
     sim::OpticsOptions optics;
     bool noHoming = false;
@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
     app.add_option("--disconnect-after", disconnectAfter, "Hang up both links this many seconds after the first HELLO, once; then accept a reconnect");
     app.add_option("--alarm-after", alarmAfter, "Raise a hard-limit alarm in the first move after this many simulated seconds");
+    app.add_option("--reset-after", resetAfter, "Reset the motion controller (as its reset button would) in the first move after this many simulated seconds");
     app.add_option("--noise", optics.noiseSigma, "Gaussian range noise, mm");
     app.add_option("--dropout", optics.dropout, "Probability of a missing return per sample");
     app.add_option("--calibration-seed", calibSeed, "Seed of the heads' factory calibration and its deliberate errors (0: exact)");
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
         sim::MotionOptions mo;
         mo.homingRequired = !noHoming;
         mo.alarmAfter = alarmAfter;
+        mo.resetAfter = resetAfter;
         mo.homingDirMask = homingDirMask;
         if (!workOffset.empty() && std::sscanf(workOffset.c_str(), "%lf,%lf", &mo.g54X, &mo.g54Y) != 2)
             throw InvalidArgument("--work-offset wants X,Y in mm, e.g. -500,-300");
@@ -143,6 +145,7 @@ int main(int argc, char** argv) {
             },
             [&](int ms) { stallUntil = Clock::now() + std::chrono::milliseconds(ms); });
         grbl.onSegment([&](const sim::MotionSegment& s) { hub.onSegment(s); });
+        grbl.onNote([](const std::string& s) { std::cout << "motion: " << s << std::endl; });
 
         bool motionClient = false, sensorsClient = false, disconnected = false;
         double firstHello = -1;

@@ -69,12 +69,15 @@ void GrblSim::reset() {
     if (strayOk_) reply("ok");  // the aborted line's answer comes before the banner
     strayOk_ = false;
     critical_ = false;
-    if (moving) homed_ = false;  // position lost (GRBL's ALARM:3)
-    out_("\r\nGrbl 1.1h ['$' for help]\r\n");
+    // A reset while moving loses the position (mc_reset: ALARM:3, reported before the restart's
+    // banner); after a completed feed hold (Hold:0) it does not.
     if (moving) {
+        homed_ = false;
         state_ = State::Alarm;
         reply("ALARM:3");
+        if (note_) note_("reset while moving: ALARM:3, position lost");
     }
+    out_("\r\nGrbl 1.1h ['$' for help]\r\n");
     if (state_ == State::Alarm || (o_.homingRequired && !homed_)) {
         state_ = State::Alarm;
         reply("[MSG:'$H'|'$X' to unlock]");
@@ -414,6 +417,12 @@ void GrblSim::advance(double dt) {
     }
     while (dt > 0 && !planner_.empty()) {
         Block& b = planner_.front();
+        if (o_.resetAfter >= 0 && !resetFired_ && t_ >= o_.resetAfter && !b.homing) {
+            resetFired_ = true;  // the controller's reset button, or another program's 0x18
+            if (note_) note_("fault: the controller is reset in the middle of a move");
+            reset();
+            return;
+        }
         if (o_.alarmAfter >= 0 && !alarmFired_ && t_ >= o_.alarmAfter && !b.homing) {
             alarmFired_ = true;
             alarm(1, true);  // a hard limit in the middle of a move

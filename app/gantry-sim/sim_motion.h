@@ -42,6 +42,7 @@ struct MotionOptions {
     bool homingRequired = true;
     bool softLimits = true;      // $20=1 (with homing): a target beyond the travel raises ALARM:2
     double alarmAfter = -1;      // s of simulated run time: a hard-limit alarm in the next move
+    double resetAfter = -1;      // s of simulated run time: a reset (0x18) in the middle of the next move
     std::size_t rxBuffer = 127;      // usable bytes of GRBL's 128-byte serial ring
     std::size_t lineBuffer = 80;     // GRBL's LINE_BUFFER_SIZE: at most 79 characters a line
     std::size_t plannerBlocks = 16;
@@ -61,6 +62,8 @@ public:
     void advance(double dt);                                  // simulated seconds
     void powerGlitch();       // the link dropped: motion stops, position counts as lost
     void onSegment(std::function<void(const MotionSegment&)> f) { segment_ = std::move(f); }
+    // Events worth a line in the simulator's log (a position lost, a fault injected).
+    void onNote(std::function<void(const std::string&)> f) { note_ = std::move(f); }
 
     double x() const { return x_; }
     double y() const { return y_; }
@@ -90,6 +93,7 @@ private:
     MotionOptions o_;
     Output out_;
     std::function<void(const MotionSegment&)> segment_;
+    std::function<void(const std::string&)> note_;
     std::string rx_;  // bytes received, not yet taken as lines
     std::deque<Block> planner_;
     State state_ = State::Alarm;
@@ -97,7 +101,7 @@ private:
     bool critical_ = false;   // hard or soft limit: everything but reset is ignored
     bool strayOk_ = false;    // the reset answers the line that raised the soft limit
     bool pendingHomeOk_ = false;
-    bool alarmFired_ = false;
+    bool alarmFired_ = false, resetFired_ = false;
     bool absolute_ = true;
     double feed_ = 0;         // modal F, mm/min
     double x_, y_, t_ = 0;

@@ -366,17 +366,47 @@ GrblFailure GrblClient::resetAfterAlarm(milliseconds timeout) {
     const auto deadline = Clock::now() + timeout;
     const int code = alarm_.value_or(0);
     if (!softReset()) return failure_;
+    // A banner may already be on its way when the alarm came from a reset we did not send
+    // (ALARM:3): then a second one answers ours, and a `$X` sent between them is lost. So `$X`
+    // is sent again, at most twice more, when another banner came before its answer.
+    for (int attempt = 0; attempt < 3; ++attempt) {
+        while (!sawBanner_ && Clock::now() < deadline)
+            if (!pump(std::min(timeLeft(deadline), milliseconds(50)))) return failure_;
+        if (!sawBanner_)
+            return {GrblFailure::Kind::Timeout, "the motion controller did not restart within " + std::to_string(timeout.count()) +
+                                                    " ms after a reset (ALARM:" + std::to_string(code) + ")"};
+        sawBanner_ = false;
+        // GRBL restarts in its alarm lock after an alarm: `$X` lifts it (`$H` would move the
+        // arm, which is the curator's decision after a limit was hit).
+        const auto r = command("$X", std::max(milliseconds(1), std::min(opt_.statusTimeout, timeLeft(deadline))));
+        if (r.ok) {
+            alarm_.reset();
+            critical_ = false;
+            return {};
+        }
+        if (!sawBanner_ || failure_)
+            return {failure_ ? failure_.kind : GrblFailure::Kind::Error, "unlock after the alarm failed: " + r.message};
+    }
+    return {GrblFailure::Kind::Error, "the motion controller kept restarting after the alarm"};
+}
+
+GrblFailure GrblClient::stopKeepingPosition(milliseconds timeout) {
+    const auto deadline = Clock::now() + timeout;
+    if (!feedHold()) return failure_;
+    // Wait for the hold to complete (Hold:0) or for Idle: a reset before that would lose the
+    // position (ALARM:3).
+    for (;;) {
+        if (failure_) return failure_;
+        if (Clock::now() >= deadline)
+            return {GrblFailure::Kind::Timeout, "the gantry did not stop within " + std::to_string(timeout.count()) + " ms of a feed hold"};
+        const auto st = queryStatus(std::min(timeLeft(deadline), milliseconds(200)));
+        if (st && ((st->state == GrblState::Hold && st->subState == 0) || st->state == GrblState::Idle)) break;
+        if (st && st->state == GrblState::Alarm) return {GrblFailure::Kind::Alarm, grblAlarmText(alarm_.value_or(0))};
+    }
+    if (!softReset()) return failure_;
     while (!sawBanner_ && Clock::now() < deadline)
         if (!pump(std::min(timeLeft(deadline), milliseconds(50)))) return failure_;
-    if (!sawBanner_)
-        return {GrblFailure::Kind::Timeout, "the motion controller did not restart within " + std::to_string(timeout.count()) +
-                                                " ms after a reset (ALARM:" + std::to_string(code) + ")"};
-    // GRBL restarts in its alarm lock after an alarm: `$X` lifts it (`$H` would move the arm,
-    // which is the curator's decision after a limit was hit).
-    const auto r = command("$X", std::max(milliseconds(1), std::min(opt_.statusTimeout, timeLeft(deadline))));
-    if (!r.ok) return {failure_ ? failure_.kind : GrblFailure::Kind::Error, "unlock after the alarm failed: " + r.message};
-    alarm_.reset();
-    critical_ = false;
+    if (!sawBanner_) return {GrblFailure::Kind::Timeout, "the motion controller did not restart after the reset"};
     return {};
 }
 

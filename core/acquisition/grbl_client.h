@@ -150,6 +150,10 @@ public:
     // controller restarts in. Bounded by `timeout`; the position after a hard limit is still
     // lost, so the caller homes before trusting it. Failure when any step did not answer.
     GrblFailure resetAfterAlarm(std::chrono::milliseconds timeout);
+    // Stops whatever the machine is doing and empties its planner without losing the position,
+    // as GRBL 1.1 allows: a feed hold ('!'), Hold:0 (the hold complete) or Idle, then 0x18 and
+    // the banner. Bounded by `timeout`.
+    GrblFailure stopKeepingPosition(std::chrono::milliseconds timeout);
 
     // Every line the controller pushes on its own ([MSG:...], [GC:...], ALARM:N, banners, ...).
     void onPushedLine(LineHandler h) { pushed_ = std::move(h); }

@@ -730,7 +730,10 @@ void ScanSession::run(std::stop_token stop) {
         d_->closeLinks();
         d_->state = SessionState::Done;
     } catch (const Cancelled&) {
-        if (d_->grbl) d_->grbl->feedHold();
+        // Feed hold, then a reset once the hold is complete: the planner is emptied, so
+        // nothing moves on later, and GRBL keeps its position.
+        if (d_->grbl)
+            if (auto f = d_->grbl->stopKeepingPosition(std::chrono::seconds(3))) d_->log("stopping the gantry: " + f.message);
         if (d_->sensors) d_->sensors->stop();
         d_->closeLinks();
         d_->state = SessionState::Failed;

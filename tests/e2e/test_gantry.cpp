@@ -12,12 +12,14 @@
 #include <cstdio>
 #include <random>
 #include <thread>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
 #include "acquisition/journal.h"
 #include "acquisition/pty.h"
 #include "acquisition/scan_session.h"
+#include "acquisition/transport.h"
 #include "e2e/run_command.h"
 #include "e2e/sim_process.h"
 #include "io/mesh_io.h"
@@ -259,6 +261,79 @@ TEST(Gantry, AHardLimitAlarmStopsTheScanWithAResumableJournal) {
     const auto summary = acq::summariseJournal(dir / "s");
     EXPECT_TRUE(summary.complete);
     EXPECT_EQ(summary.profiles, expectedProfiles(dir / "s"));
+}
+
+// A reset in the middle of a line (the controller's button, another program's 0x18): GRBL says
+// ALARM:3 (position lost) and restarts in its alarm lock. The scan stops, named; the journal
+// resumes to completion on the same controller.
+TEST(Gantry, AResetMidLineStopsTheScanAndTheJournalResumes) {
+    ScratchDir dir;
+    const Scene scene = makeScene(dir);
+    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40", "--reset-after", "20"});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    const auto session = dir / "reset";
+    const auto r = scanWithin(60, sim, session, scene.region, dir);
+    EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
+    EXPECT_NE(sim.log().find("fault: the controller is reset in the middle of a move"), std::string::npos) << sim.log();
+    EXPECT_NE(r.err.find("ALARM:3"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("reset and unlocked; its position is lost"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("reconnecting"), std::string::npos) << r.out;
+    EXPECT_FALSE(acq::summariseJournal(session).complete);
+    const auto resumed = scanWithin(120, sim, session, scene.region, dir, "--resume");
+    ASSERT_EQ(resumed.exitCode, 0) << resumed.out << resumed.err << sim.log();
+    const auto summary = acq::summariseJournal(session);
+    EXPECT_TRUE(summary.complete);
+    EXPECT_EQ(summary.duplicates, 0u);
+    EXPECT_EQ(summary.profiles, expectedProfiles(session));
+}
+
+// Stopping a scan (SIGINT) holds the feed and resets only once the hold is complete, as GRBL
+// requires to keep its position: the controller never reports a reset while moving.
+TEST(Gantry, StoppingAScanKeepsTheControllersPosition) {
+    ScratchDir dir;
+    const Scene scene = makeScene(dir);
+    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "10"});
+    ASSERT_TRUE(sim.ready()) << sim.log();
+    const auto session = dir / "stopped";
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        const int devnull = ::open("/dev/null", O_WRONLY);
+        ::dup2(devnull, 1);
+        ::dup2(devnull, 2);
+        const std::string s = session.string(), m = sim.motion(), n = sim.sensors();
+        ::execl(LITHOSCAN_CLI, LITHOSCAN_CLI, "scan", "--motion", m.c_str(), "--sensors", n.c_str(), "--session", s.c_str(),
+                "--region", scene.region.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    std::size_t have = 0;
+    for (int i = 0; i < 600 && have < 500; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        if (std::filesystem::exists(session / "journal.lsj")) have = acq::readJournal(session / "journal.lsj").entries.size();
+    }
+    ::kill(pid, SIGINT);  // in the middle of a line's move
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 1);
+    EXPECT_GE(have, 500u);
+    EXPECT_EQ(sim.log().find("reset while moving"), std::string::npos) << sim.log();
+    // Left Idle with an empty planner, not in a feed hold that a cycle start would resume.
+    {
+        auto opened = acq::openTransport(sim.motion());
+        ASSERT_TRUE(std::holds_alternative<std::unique_ptr<acq::Transport>>(opened));
+        auto& link = *std::get<std::unique_ptr<acq::Transport>>(opened);
+        ASSERT_TRUE(link.write(std::string_view("?"), std::chrono::milliseconds(500)).ok());
+        std::string report;
+        std::uint8_t buf[256];
+        for (int i = 0; i < 40 && report.find('>') == std::string::npos; ++i) {
+            const auto r = link.read(buf, std::chrono::milliseconds(50));
+            if (r.ok()) report.append(reinterpret_cast<const char*>(buf), r.bytes);
+        }
+        EXPECT_NE(report.find("<Idle|"), std::string::npos) << report;
+    }
+    const auto resumed = scanWithin(120, sim, session, scene.region, dir, "--resume");
+    ASSERT_EQ(resumed.exitCode, 0) << resumed.out << resumed.err << sim.log();
+    EXPECT_TRUE(acq::summariseJournal(session).complete);
 }
 
 // A region beyond the travel ($130, $131) is refused before anything moves, in words.
