@@ -53,6 +53,7 @@ ProcessingQueue::~ProcessingQueue() {
 void ProcessingQueue::start(pipeline::SessionProcessing job, std::shared_ptr<const pipeline::SessionBoard> board,
                             proc::GroupingResult groups) {
     if (running()) return;
+    out_ = QString::fromStdString(job.out.string());  // before the reset: the page's summary names it
     beginResetModel();
     rows_.assign(groups.groups.size(), Row{});
     for (std::size_t k = 0; k < rows_.size(); ++k) {
@@ -64,7 +65,6 @@ void ProcessingQueue::start(pipeline::SessionProcessing job, std::shared_ptr<con
     shared_ = std::make_shared<Shared>();
     shared_->reports.resize(rows_.size());
     shared_->stops.resize(rows_.size());
-    out_ = QString::fromStdString(job.out.string());
 
     auto shared = shared_;
     job.pipeline.onArtifactProgress = [shared](int group, double fraction, std::string_view stage) {
@@ -141,7 +141,8 @@ void ProcessingQueue::refresh() {
                 row.stage = tr("cancelled");
             } else if (rep.started) {
                 row.state = RowState::Running;
-                row.stage = QString::fromStdString(rep.stage);
+                // Artifacts are stored in board order: one computed early waits for those before it.
+                row.stage = rep.stage == "done" ? tr("done, to be stored") : QString::fromStdString(rep.stage);
                 row.fraction = rep.fraction;
             }
         }

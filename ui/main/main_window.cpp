@@ -112,7 +112,15 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent) : QMai
     connect(scan_, &ScanController::problem, this, [this](const QString& message, const QString& whatToDo) {
         log(message + QLatin1Char(' ') + whatToDo);
         statusBar()->showMessage(message, 15000);
-        if (!options_.demo) QMessageBox::warning(this, tr("Scan session"), message + QStringLiteral("\n\n") + whatToDo);
+        // A box only when the session has stopped and waits for the curator; a link that the
+        // session recovers by itself is in the log and the status bar. Never modal-blocking.
+        const auto st = scan_->state();
+        if (options_.demo || (st != ScanController::State::Failed && st != ScanController::State::Stopped)) return;
+        auto* box = new QMessageBox(QMessageBox::Warning, tr("Scan session"), message + QStringLiteral("\n\n") + whatToDo,
+                                    QMessageBox::Ok, this);
+        box->setObjectName(QStringLiteral("scanProblem"));
+        box->setAttribute(Qt::WA_DeleteOnClose);
+        box->open();
     });
     connect(scan_, &ScanController::scanFinished, this, [this](const QString& folder) {
         log(tr("Grouping the board's points into artifacts..."));
