@@ -1,7 +1,8 @@
 // The simulator's motion controller: enough of GRBL 1.1 that a GRBL client cannot tell it from
 // a controller on a real gantry (banner, ok/error:N, ALARM:N, [MSG:], '?' reports, $H, $X, $J=
 // jogs with cancel, '!' hold, '~' resume, 0x18 reset, soft limits, a 16-block planner behind a
-// 127-byte receive buffer; lines of more than 79 characters answered error:11), with trapezoidal moves at the commanded feed and acceleration.
+// 127-byte receive buffer; lines of more than 79 characters answered error:11), with
+// trapezoidal moves at the commanded feed and acceleration.
 // Hard and soft limits are critical as in GRBL 1.1 (protocol.c, "critical event"): ALARM:N, then
 // `[MSG:Reset to continue]`, and nothing else (no line is read, no `?` is answered) until 0x18;
 // after the reset the controller is in its alarm lock and needs `$H` or `$X`. A soft limit is
@@ -15,8 +16,8 @@
 // simulated). Work coordinates add G54 (G10 L2/L20, kept across resets as GRBL keeps it in
 // EEPROM) and G92 (cleared by a reset, as in 1.1); `$#` prints them, reports carry WCO. The
 // carriage itself moves in the board frame (-40..1090 x -40..590 by default), which the hub's
-// encoder reports. Time runs at `speed` times the wall clock. Each move segment is handed to a listener, so the
-// sensor hub triggers its profiles from the encoder path exactly.
+// encoder reports. Time runs at `speed` times the wall clock. Each move segment is handed to a
+// listener, so the sensor hub triggers its profiles from the encoder path exactly.
 #pragma once
 
 #include <chrono>

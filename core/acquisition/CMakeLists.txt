@@ -14,6 +14,7 @@ add_library(lithoscan_acquisition
   journal.cpp
   scan_plan.cpp
   scan_session.cpp
+  work_frame.cpp
 )
 target_include_directories(lithoscan_acquisition PUBLIC ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(lithoscan_acquisition

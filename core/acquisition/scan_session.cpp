@@ -17,6 +17,7 @@
 #include "acquisition/journal.h"
 #include "acquisition/sensor_client.h"
 #include "acquisition/transport.h"
+#include "acquisition/work_frame.h"
 #include "base/error.h"
 
 namespace lithoscan::acq {
@@ -333,7 +334,8 @@ struct ScanSession::Impl {
             const double travelX = setting(130), travelY = setting(131);
             if (!(travelX > 0 && travelY > 0))
                 throw Error("motion controller: its settings give no travel ($130, $131), so the board cannot be placed in it");
-            if (opt.checkTravel) checkTravel(travelX, travelY);
+            if (opt.checkTravel)
+                if (auto why = travelProblem(plan, travelX, travelY, opt.boardInset)) throw Error(*why);
             home();
             // After homing the machine frame runs -max_travel..0 and the board's corner is at
             // boardInset - max_travel, whichever way $23 homed. A G92 offset (volatile: it
@@ -353,7 +355,7 @@ struct ScanSession::Impl {
         grbl->clearAlarm();
         const auto here = grbl->queryStatus(milliseconds(1000));
         if (!here) throw Error("motion controller: no status report within 1 s (port " + opt.motionPort + ")");
-        setWorkFrame(here->mpos[0], here->mpos[1]);
+        setWorkFrame(here->mpos[0], here->mpos[1]);  // the start position is the board's corner
         originFromStart = true;
         markOrigin("start position");
         log("homing is disabled ($22=0): the carriage's start position is the board's origin (0, 0); session.json says so, "
@@ -366,65 +368,16 @@ struct ScanSession::Impl {
         return it == controllerSettings.end() ? 0.0 : std::atof(it->second.c_str());
     }
 
-    // Sends `line` and fails unless GRBL answers ok.
-    void commandOrFail(const std::string& line) {
-        const auto r = grbl->command(line, milliseconds(2000));
-        if (r.ok) return;
-        if (grbl->failure()) throw LinkLost{grbl->failure().message};
-        if (auto a = grbl->alarm()) stopOnAlarm(*a);
-        throw Error("motion controller refused '" + line + "': " + r.message);
-    }
-
-    // Makes the board frame the work frame: millimetres, absolute, G54, and a G92 offset that
-    // puts the board's corner at machine position (x0, y0); then checks the WCO GRBL reports
-    // (sent after a change, and every 10-30 reports) against it, within a bound.
+    // The board frame as the work frame (work_frame.h), its corner at machine position (x0, y0).
     void setWorkFrame(double x0, double y0) {
-        const auto here = grbl->queryStatus(milliseconds(1000));
-        if (!here) throw Error("motion controller: no status report within 1 s (port " + opt.motionPort + ")");
-        char g92[96];
-        std::snprintf(g92, sizeof g92, "G92 X%.3f Y%.3f", here->mpos[0] - x0, here->mpos[1] - y0);
-        commandOrFail("G21 G90 G54");
-        commandOrFail(g92);
-        const auto deadline = Clock::now() + milliseconds(3000);
-        std::optional<GrblStatus> st;
-        while (Clock::now() < deadline) {
-            st = grbl->queryStatus(milliseconds(500));
-            if (st && st->wcoInReport) break;
-            std::this_thread::sleep_for(milliseconds(50));
-        }
-        if (!st || !st->wcoInReport)
-            throw Error("motion controller: no status report with its work offset (WCO) within 3 s, so the work frame cannot be checked");
-        if (std::abs(st->wco[0] - x0) > 0.01 || std::abs(st->wco[1] - y0) > 0.01) {
-            char b[200];
-            std::snprintf(b, sizeof b, "the work frame did not take: the controller reports WCO %.3f, %.3f instead of %.3f, %.3f", st->wco[0],
-                          st->wco[1], x0, y0);
-            throw Error(std::string("motion controller: ") + b);
+        if (auto f = setBoardWorkFrame(*grbl, x0, y0, milliseconds(3000))) {
+            if (f.kind == GrblFailure::Kind::Disconnected) throw LinkLost{f.message};
+            if (auto a = grbl->alarm()) stopOnAlarm(*a);
+            throw Error(f.message);
         }
         char b[160];
         std::snprintf(b, sizeof b, "work frame: the board's corner is at machine position %.3f, %.3f (WCO checked)", x0, y0);
         log(b);
-    }
-
-    // Every move of the plan within the travel, in the board frame: -inset .. max_travel - inset.
-    void checkTravel(double travelX, double travelY) const {
-        if (plan.lines.empty()) return;
-        const auto& first = plan.lines.front();
-        const double xLo = static_cast<double>(first.kFirst) * plan.pitch - plan.runup;
-        const double xHi = static_cast<double>(first.kLast) * plan.pitch + plan.runup;
-        double yLo = 1e300, yHi = -1e300;
-        for (const auto& l : plan.lines) {
-            yLo = std::min(yLo, l.yUm * 1e-3);
-            yHi = std::max(yHi, l.yUm * 1e-3);
-        }
-        const double tx0 = -opt.boardInset, tx1 = travelX - opt.boardInset, ty0 = -opt.boardInset, ty1 = travelY - opt.boardInset;
-        if (xLo >= tx0 - 1e-6 && xHi <= tx1 + 1e-6 && yLo >= ty0 - 1e-6 && yHi <= ty1 + 1e-6) return;
-        char b[400];
-        std::snprintf(b, sizeof b,
-                      "the scan region does not fit the gantry's travel: its lines need x %.1f..%.1f mm and y %.1f..%.1f mm on the board, "
-                      "but the controller's travel ($130=%.1f, $131=%.1f mm) covers x %.1f..%.1f and y %.1f..%.1f. "
-                      "Choose a --region within it; nothing was moved",
-                      xLo, xHi, yLo, yHi, travelX, travelY, tx0, tx1, ty0, ty1);
-        throw Error(b);
     }
 
     // session.json says where the origin came from: "homed", or "start position" (no homing),
