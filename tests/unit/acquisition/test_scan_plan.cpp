@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "acquisition/scan_plan.h"
+#include "acquisition/work_frame.h"
 #include "base/error.h"
 
 using namespace lithoscan;
@@ -44,4 +45,19 @@ TEST(ScanPlan, RefusesWhatTheHeadsCannotDo) {
     EXPECT_THROW(planRaster(ScanRegion{0, 0, 2000, 100}), InvalidArgument);
     EXPECT_NO_THROW(planRaster(ScanRegion{0, 0, 100, 100}, PlanOptions{0.1}));
     EXPECT_NO_THROW(planRaster(ScanRegion{0, 0, 100, 100}, PlanOptions{6.4}));
+}
+
+// The plan against GRBL's travel ($130, $131), the board's corner 40 mm inside its minimum end.
+TEST(ScanPlan, TheWholeBoardFitsTheDefaultTravelAndNotASmallerOne) {
+    const ScanPlan whole = planRaster(ScanRegion{});
+    EXPECT_FALSE(travelProblem(whole, 1130, 630, 40));
+    const auto tooSmall = travelProblem(whole, 1000, 630, 40);
+    ASSERT_TRUE(tooSmall);
+    EXPECT_NE(tooSmall->find("does not fit the gantry's travel"), std::string::npos) << *tooSmall;
+    EXPECT_NE(tooSmall->find("$130=1000.0"), std::string::npos) << *tooSmall;
+    EXPECT_NE(tooSmall->find("x -40.0..960.0"), std::string::npos) << *tooSmall;
+    // A region within the smaller travel fits it.
+    EXPECT_FALSE(travelProblem(planRaster(ScanRegion{0, 0, 400, 300}), 600, 400, 40));
+    // y counts the lines' carriage positions: a line at y = 390 leaves a travel ending at 360.
+    EXPECT_TRUE(travelProblem(planRaster(ScanRegion{0, 0, 400, 420}), 600, 400, 40));
 }
