@@ -77,10 +77,9 @@ std::int32_t AnnotationDocument::labelFor(cat::LabelClass cls, int scarNumber, i
     return value;
 }
 
-std::vector<std::uint32_t> AnnotationDocument::brushFaces(std::uint32_t seed, const Eigen::Vector3f& centre, float radiusMm) const {
+std::vector<std::uint32_t> AnnotationDocument::flood(std::uint32_t seed, const std::function<bool(std::uint32_t, std::uint32_t)>& crosses) const {
     std::vector<std::uint32_t> out;
     if (seed >= faceCount()) return out;
-    const float r2 = radiusMm * radiusMm;
     std::vector<char> seen(faceCount(), 0);
     std::vector<std::uint32_t> stack{seed};
     seen[seed] = 1;
@@ -91,35 +90,24 @@ std::vector<std::uint32_t> AnnotationDocument::brushFaces(std::uint32_t seed, co
         for (int e = 0; e < 3; ++e) {
             const std::int64_t g = neighbours_[3 * std::size_t{f} + static_cast<std::size_t>(e)];
             if (g < 0 || seen[static_cast<std::size_t>(g)]) continue;
-            seen[static_cast<std::size_t>(g)] = 1;
-            if ((centroid(static_cast<std::uint32_t>(g)) - centre).squaredNorm() <= r2) stack.push_back(static_cast<std::uint32_t>(g));
-        }
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-}
-
-std::vector<std::uint32_t> AnnotationDocument::fillFaces(std::uint32_t seed, double ridgeDegrees) const {
-    std::vector<std::uint32_t> out;
-    if (seed >= faceCount()) return out;
-    const float cosLimit = static_cast<float>(std::cos(ridgeDegrees * M_PI / 180.0));
-    std::vector<char> seen(faceCount(), 0);
-    std::vector<std::uint32_t> stack{seed};
-    seen[seed] = 1;
-    while (!stack.empty()) {
-        const std::uint32_t f = stack.back();
-        stack.pop_back();
-        out.push_back(f);
-        for (int e = 0; e < 3; ++e) {
-            const std::int64_t g = neighbours_[3 * std::size_t{f} + static_cast<std::size_t>(e)];
-            if (g < 0 || seen[static_cast<std::size_t>(g)]) continue;
-            if (normals_[f].dot(normals_[static_cast<std::size_t>(g)]) < cosLimit) continue;  // a ridge: stop
+            if (!crosses(f, static_cast<std::uint32_t>(g))) continue;
             seen[static_cast<std::size_t>(g)] = 1;
             stack.push_back(static_cast<std::uint32_t>(g));
         }
     }
     std::sort(out.begin(), out.end());
     return out;
+}
+
+std::vector<std::uint32_t> AnnotationDocument::brushFaces(std::uint32_t seed, const Eigen::Vector3f& centre, float radiusMm) const {
+    const float r2 = radiusMm * radiusMm;
+    return flood(seed, [&](std::uint32_t, std::uint32_t g) { return (centroid(g) - centre).squaredNorm() <= r2; });
+}
+
+std::vector<std::uint32_t> AnnotationDocument::fillFaces(std::uint32_t seed, double ridgeDegrees) const {
+    const float cosLimit = static_cast<float>(std::cos(ridgeDegrees * M_PI / 180.0));
+    // A ridge (an edge folded more than ridgeDegrees) stops the fill.
+    return flood(seed, [&](std::uint32_t f, std::uint32_t g) { return normals_[f].dot(normals_[g]) >= cosLimit; });
 }
 
 void AnnotationDocument::paint(std::vector<std::uint32_t> faces, std::int32_t label, const QString& text, int stroke) {

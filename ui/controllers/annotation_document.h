@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -70,6 +71,8 @@ signals:
 
 private:
     void buildAdjacency();
+    // The faces reached from `seed` across edges to neighbours g of f for which crosses(f, g).
+    std::vector<std::uint32_t> flood(std::uint32_t seed, const std::function<bool(std::uint32_t, std::uint32_t)>& crosses) const;
 
     std::vector<float> xyz_;
     std::vector<std::uint32_t> triangles_;
