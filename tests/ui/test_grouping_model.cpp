@@ -5,8 +5,9 @@
 // numbering follows the board order; only the inventory column is editable; edits core
 // refuses leave the table as it was and say why in error(); groupAt() finds a tool by a point
 // of its footprint.
-// oneTBB (board_fixture.h) names a member emit(): it comes before Qt, whose emit is a macro.
-#include "unit/processing/board_fixture.h"
+// oneTBB (board_fixture.h, through session_board_fixture.h) names a member emit(): it comes
+// before Qt, whose emit is a macro.
+#include "session_board_fixture.h"
 
 #include <QSignalSpy>
 #include <QTest>
@@ -22,21 +23,11 @@ using namespace lithoscan::ui;
 namespace {
 
 const test::SampledBoard& board() {
-    static const test::SampledBoard b = [] {
-        synth::BoardOptions bo;
-        bo.artifacts = 4;
-        bo.seed = 8;
-        bo.targetEdge = 1.0;
-        return test::sampleBoard(bo, 0.5);
-    }();
+    static const test::SampledBoard b = test::sampledToolBoard(4, 8);
     return b;
 }
 
-std::shared_ptr<const pipeline::SessionBoard> sessionBoard() {
-    auto s = std::make_shared<pipeline::SessionBoard>();
-    s->points = board().points.clone();
-    return s;
-}
+std::shared_ptr<const pipeline::SessionBoard> sessionBoard() { return test::sessionBoardOf(board()); }
 
 // The scene's tools in a group, by points.
 std::map<int, std::size_t> toolsOf(const proc::Group& g) {

@@ -6,8 +6,9 @@
 // others finish; a group that cannot make a surface (three points) shows Failed with core's
 // message while the others finish; a job that cannot start (its catalogue cannot be made) fails
 // every row with the reason; Cancel all leaves no row Waiting or Running and the job ends.
-// oneTBB (board_fixture.h) names a member emit(): it comes before Qt, whose emit is a macro.
-#include "unit/processing/board_fixture.h"
+// oneTBB (board_fixture.h, through session_board_fixture.h) names a member emit(): it comes
+// before Qt, whose emit is a macro.
+#include "session_board_fixture.h"
 
 #include <QFile>
 #include <QFileInfo>
@@ -28,22 +29,11 @@ using RowState = ProcessingQueue::RowState;
 namespace {
 
 const test::SampledBoard& board() {
-    static const test::SampledBoard b = [] {
-        synth::BoardOptions bo;
-        bo.artifacts = 3;
-        bo.seed = 5;
-        bo.maxLength = 50;
-        bo.targetEdge = 1.0;
-        return test::sampleBoard(bo, 0.5);
-    }();
+    static const test::SampledBoard b = test::sampledToolBoard(3, 5, 50);
     return b;
 }
 
-std::shared_ptr<const pipeline::SessionBoard> sessionBoard() {
-    auto s = std::make_shared<pipeline::SessionBoard>();
-    s->points = board().points.clone();
-    return s;
-}
+std::shared_ptr<const pipeline::SessionBoard> sessionBoard() { return test::sessionBoardOf(board()); }
 
 // The board's grouping, with a fourth group of three points of the first tool: too few for a
 // surface.

@@ -8,6 +8,7 @@ add_library(lithoscan_ui_pages
   board_map.cpp
   colours.cpp
   oblique_view.cpp
+  page_layout.cpp
   artifact_view.cpp
   scan_page.cpp
   grouping_page.cpp

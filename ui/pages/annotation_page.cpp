@@ -15,7 +15,6 @@
 #include <QPolygon>
 #include <QPushButton>
 #include <QSpinBox>
-#include <QSplitter>
 #include <QToolButton>
 #include <QVBoxLayout>
 
@@ -27,6 +26,7 @@
 #include "pages/artifact_view.h"
 #include "pages/colours.h"
 #include "pages/oblique_view.h"
+#include "pages/page_layout.h"
 #include "viewport/mesh_actor.h"
 #include "viewport/vtk_viewport.h"
 
@@ -122,13 +122,7 @@ AnnotationPage::AnnotationPage(CatalogueModel& catalogue, QWidget* parent)
     sideLayout->addWidget(legend_, 1);
     sideLayout->addLayout(history);
     side->setMaximumWidth(400);
-    auto* split = new QSplitter(this);
-    split->addWidget(view_);
-    split->addWidget(side);
-    split->setStretchFactor(0, 1);
-    auto* layout = new QHBoxLayout(this);
-    layout->setContentsMargins(0, 0, 0, 0);
-    layout->addWidget(split);
+    placeSideBySide(*this, view_, side, view_);
 
     connect(tools_, &QButtonGroup::idClicked, this, [this](int id) { setTool(static_cast<Tool>(id)); });
     connect(doc_.get(), &AnnotationDocument::labelsChanged, this, &AnnotationPage::recolour);

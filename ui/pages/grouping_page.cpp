@@ -8,7 +8,6 @@
 #include <QLineEdit>
 #include <QMouseEvent>
 #include <QPushButton>
-#include <QSplitter>
 #include <QTableView>
 #include <QVBoxLayout>
 
@@ -16,6 +15,7 @@
 
 #include "controllers/grouping_model.h"
 #include "pages/colours.h"
+#include "pages/page_layout.h"
 #include "viewport/board_overlay.h"
 #include "viewport/point_stream.h"
 #include "viewport/vtk_viewport.h"
@@ -79,13 +79,7 @@ GroupingPage::GroupingPage(GroupingModel& model, QWidget* parent) : QWidget(pare
     numbering->addWidget(number_);
     sideLayout->addLayout(numbering);
     sideLayout->addWidget(confirm_);
-    auto* split = new QSplitter(this);
-    split->addWidget(view_);
-    split->addWidget(side);
-    split->setStretchFactor(0, 1);
-    auto* layout = new QHBoxLayout(this);
-    layout->setContentsMargins(0, 0, 0, 0);
-    layout->addWidget(split);
+    placeSideBySide(*this, view_, side, view_);
 
     connect(&model_, &GroupingModel::groupsChanged, this, &GroupingPage::redraw);
     connect(table_->selectionModel(), &QItemSelectionModel::selectionChanged, this, &GroupingPage::redrawOverlay);
@@ -159,6 +153,7 @@ void GroupingPage::redraw() {
                               .arg(gr.strayPoints));
         view_->setStandardView(StandardView::Top);
     }
+    table_->resizeColumnsToContents();  // headers and numbers shown whole
     redrawOverlay();
 }
 

@@ -11,7 +11,6 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QScrollArea>
-#include <QSplitter>
 #include <QVBoxLayout>
 
 #include <vtkAxisActor2D.h>
@@ -27,6 +26,7 @@
 #include "pages/artifact_view.h"
 #include "pages/colours.h"
 #include "pages/oblique_view.h"
+#include "pages/page_layout.h"
 #include "viewport/mesh_actor.h"
 #include "viewport/point_stream.h"
 #include "viewport/vtk_viewport.h"
@@ -150,13 +150,7 @@ InspectionPage::InspectionPage(CatalogueModel& catalogue, QWidget* parent) : QWi
     scroll->setWidget(side);
     scroll->setWidgetResizable(true);
     scroll->setMaximumWidth(430);
-    auto* split = new QSplitter(this);
-    split->addWidget(view_);
-    split->addWidget(scroll);
-    split->setStretchFactor(0, 1);
-    auto* layout = new QHBoxLayout(this);
-    layout->setContentsMargins(0, 0, 0, 0);
-    layout->addWidget(split);
+    placeSideBySide(*this, view_, scroll, view_);
 
     connect(ortho_, &QCheckBox::toggled, this, [this](bool on) {
         view_->setOrthographic(on);

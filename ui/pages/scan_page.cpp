@@ -11,7 +11,6 @@
 #include <QPushButton>
 #include <QRadioButton>
 #include <QScrollArea>
-#include <QSplitter>
 #include <QVBoxLayout>
 
 #include <cmath>
@@ -21,6 +20,7 @@
 #include "controllers/scan_controller.h"
 #include "pages/board_map.h"
 #include "synthetic/scene_json.h"
+#include "pages/page_layout.h"
 #include "viewport/point_stream.h"
 #include "viewport/vtk_viewport.h"
 
@@ -145,13 +145,7 @@ ScanPage::ScanPage(ScanController& controller, QWidget* parent) : QWidget(parent
         heads_[h]->setPointSize(2.0f);
         view_->add(*heads_[h]);
     }
-    auto* split = new QSplitter(this);
-    split->addWidget(left);
-    split->addWidget(view_);
-    split->setStretchFactor(1, 1);
-    auto* layout = new QHBoxLayout(this);
-    layout->setContentsMargins(0, 0, 0, 0);
-    layout->addWidget(split);
+    placeSideBySide(*this, left, view_, view_);
 
     connect(refresh_, &QPushButton::clicked, this, &ScanPage::refreshPorts);
     connect(connect_, &QPushButton::clicked, this, [this] {
