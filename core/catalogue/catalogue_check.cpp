@@ -36,12 +36,16 @@ CheckReport Catalogue::check() {
         r.artifactsChecked = static_cast<std::size_t>(c.scalar("SELECT COUNT(*) FROM artifacts", {}, "counting artifacts").toLongLong());
     }
     {
-        QSqlQuery q = c.run("SELECT m.id, m.version, a.inventory, m.vertices, m.faces, m.om_bytes, m.om FROM meshes m "
-                            "JOIN artifacts a ON a.id = m.artifact_id ORDER BY m.id",
+        QSqlQuery q = c.run("SELECT m.id, m.version, a.inventory, m.vertices, m.faces, m.om_bytes, b.om, b.mesh_id FROM meshes m "
+                            "JOIN artifacts a ON a.id = m.artifact_id LEFT JOIN mesh_blobs b ON b.mesh_id = m.id ORDER BY m.id",
                             {}, "checking the meshes");
         while (q.next()) {
             ++r.meshesChecked;
             const std::string what = "mesh version " + str(q.value(1)) + " of " + str(q.value(2));
+            if (q.value(7).isNull()) {
+                r.problems.push_back(what + ": its OM data is missing");
+                continue;
+            }
             const QByteArray om = q.value(6).toByteArray();
             if (om.size() != q.value(5).toLongLong()) {
                 r.problems.push_back(what + ": " + std::to_string(om.size()) + " bytes stored, " + str(q.value(5)) + " recorded");

@@ -113,22 +113,24 @@ MeshInfo Catalogue::storeMesh(std::int64_t artifactId, const TriMesh& mesh, cons
         const QString now = db::nowUtc();
         const std::string sql =
             "INSERT INTO meshes (artifact_id, version, is_current, vertices, faces, min_x, min_y, min_z, max_x, max_y, max_z, "
-            "area, volume, source, created, author, om_bytes, om) VALUES (?, ?, 1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
+            "area, volume, source, created, author, om_bytes) VALUES (?, ?, 1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
             "RETURNING id";
         QVariantList values{id64(artifactId), version, QVariant::fromValue<qlonglong>(mesh.n_vertices()),
                             QVariant::fromValue<qlonglong>(mesh.n_faces()), figures.bounds.min[0],
                             figures.bounds.min[1], figures.bounds.min[2], figures.bounds.max[0],
                             figures.bounds.max[1], figures.bounds.max[2], figures.area,
                             figures.volume ? QVariant(*figures.volume) : QVariant(QMetaType(QMetaType::Double)),
-                            qstr(source), now, qstr(impl_->user), QVariant::fromValue<qlonglong>(om.size()),
-                            QByteArray::fromRawData(om.data(), static_cast<qsizetype>(om.size()))};
+                            qstr(source), now, qstr(impl_->user), QVariant::fromValue<qlonglong>(om.size())};
         const std::string what = "storing the mesh of " + impl_->describe(artifactId);
+        info.id = c.scalar(sql, values, what).toLongLong();
+        // The blob in a row of its own (schema version 3), so that marking this version not
+        // current later rewrites a small row, not 16 MB.
+        const std::string blobSql = "INSERT INTO mesh_blobs (mesh_id, om) VALUES (?, ?)";
+        const QVariantList blobValues{id64(info.id), QByteArray::fromRawData(om.data(), static_cast<qsizetype>(om.size()))};
         if (c.engine() == db::Engine::Postgres) {
-            info.id = db::execBinary(c, sql, values, what).integer(0, 0);  // the blob in binary (pg_binary.h)
+            db::execBinary(c, blobSql, blobValues, what);  // the blob in binary (pg_binary.h)
         } else {
-            QSqlQuery insert = c.run(sql, values, what);
-            insert.next();
-            info.id = insert.value(0).toLongLong();
+            c.run(blobSql, blobValues, what);
         }
         info.version = version;
         info.current = true;
@@ -157,7 +159,7 @@ std::vector<MeshInfo> Catalogue::meshVersions(std::int64_t artifactId) {
 TriMesh Catalogue::loadMesh(std::int64_t artifactId, std::optional<int> version) {
     const auto [meshId, v] = impl_->meshRow(artifactId, version);
     const std::string what = "mesh version " + std::to_string(v) + " of " + impl_->describe(artifactId);
-    const std::string sql = "SELECT om, faces, vertices FROM meshes WHERE id = ?";
+    const std::string sql = "SELECT b.om, m.faces, m.vertices FROM meshes m JOIN mesh_blobs b ON b.mesh_id = m.id WHERE m.id = ?";
     // PostgreSQL: the blob in binary, read where libpq received it; SQLite: Qt's copy of it.
     db::PgBinaryResult binary;
     QByteArray copy;

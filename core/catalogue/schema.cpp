@@ -107,8 +107,22 @@ const std::vector<std::string> kVersion2 = {
     "{postgres} ALTER TABLE clouds ALTER COLUMN data SET STORAGE EXTERNAL",
 };
 
+// Version 3 (issue 14, speed): the OM blob moves out of the meshes row into mesh_blobs. A row is
+// one record in SQLite, so any UPDATE of a mesh's columns (is_current, each time a newer version
+// is stored) read and rewrote its whole 16 MB blob inside the saving transaction: 85 ms of a
+// 300k-triangle store. The blobs are copied once, here; DROP COLUMN needs SQLite 3.35 (Debian 12
+// has 3.40). PostgreSQL frees the old column's space at its next VACUUM FULL.
+const std::vector<std::string> kVersion3 = {
+    "CREATE TABLE mesh_blobs ("
+    " mesh_id BIGINT PRIMARY KEY REFERENCES meshes(id) ON DELETE CASCADE,"
+    " om {blob} NOT NULL)",
+    "{postgres} ALTER TABLE mesh_blobs ALTER COLUMN om SET STORAGE EXTERNAL",
+    "INSERT INTO mesh_blobs (mesh_id, om) SELECT id, om FROM meshes",
+    "ALTER TABLE meshes DROP COLUMN om",
+};
+
 // migrations[N - 1] takes a catalogue to version N (the first one makes it from nothing).
-const std::vector<const std::vector<std::string>*> kMigrations = {&kVersion1, &kVersion2};
+const std::vector<const std::vector<std::string>*> kMigrations = {&kVersion1, &kVersion2, &kVersion3};
 
 void seedLabelClasses(db::Connection& c) {
     constexpr std::array classes{LabelClass::None,    LabelClass::FlakeScar,  LabelClass::Ridge,

@@ -7,6 +7,7 @@
 #include "catalogue/database.h"
 #include "catalogue/schema.h"
 #include "catalogue_fixture.h"
+#include "io/om_bytes.h"
 #include "mesh/mesh_stats.h"
 
 namespace lithoscan::test {
@@ -228,7 +229,7 @@ TEST_P(CatalogueTest, ADamagedMeshIsReportedByLoadAndCheck) {
         EXPECT_TRUE(c.check().ok());
     }
     // Cut the blob in half, as a disk fault or a foreign tool might.
-    rawExec(postgres() ? "UPDATE meshes SET om = substring(om from 1 for 4000)" : "UPDATE meshes SET om = substr(om, 1, 4000)");
+    rawExec(postgres() ? "UPDATE mesh_blobs SET om = substring(om from 1 for 4000)" : "UPDATE mesh_blobs SET om = substr(om, 1, 4000)");
     rawExec("UPDATE meshes SET om_bytes = 4000");
     Catalogue c = open();
     const auto id = *c.findArtifact("LS-1");
@@ -303,8 +304,8 @@ TEST_P(CatalogueTest, AVersion1CatalogueUpgradesToUncompressedBlobStorage) {
         conn.run("INSERT INTO collections (name) VALUES ('old')", {}, "test");
     }
     {
-        Catalogue c = Catalogue::open(where);  // upgrades it (SQLite has nothing to change)
-        EXPECT_EQ(c.info().schemaVersion, 2);
+        Catalogue c = Catalogue::open(where);  // upgrades it (SQLite has nothing to change in version 2)
+        EXPECT_EQ(c.info().schemaVersion, Catalogue::currentSchemaVersion());
     }
     auto storage = [&](const char* table, const char* column) {
         cat::OpenOptions o;
@@ -314,7 +315,7 @@ TEST_P(CatalogueTest, AVersion1CatalogueUpgradesToUncompressedBlobStorage) {
                                    {}, "test"));
     };
     if (postgres()) {
-        EXPECT_EQ(storage("meshes", "om"), "e");
+        EXPECT_EQ(storage("mesh_blobs", "om"), "e");
         EXPECT_EQ(storage("annotation_versions", "labels"), "e");
         EXPECT_EQ(storage("clouds", "data"), "e");
     }
@@ -324,6 +325,55 @@ TEST_P(CatalogueTest, AVersion1CatalogueUpgradesToUncompressedBlobStorage) {
     const TriMesh back = c.loadMesh(id);
     ASSERT_EQ(back.n_faces(), mesh.n_faces());
     for (auto f : mesh.faces()) ASSERT_EQ(back.faceLabel(f), mesh.faceLabel(f));
+    EXPECT_TRUE(c.check().ok());
+}
+
+// Schema version 3: the OM blobs move from the meshes rows into mesh_blobs. A version-2
+// catalogue with two versions of a mesh, written as version 2 wrote them, keeps both exactly.
+TEST_P(CatalogueTest, AVersion2CatalogueMovesItsMeshBlobsIntoTheirOwnTable) {
+    ScratchDir d;
+    std::optional<FreshPostgresDatabase> pg;
+    const std::string where = postgres() ? (pg.emplace(), pg->url()) : (d / "v2.lithocat").string();
+    const TriMesh first = toTriMesh(labelledTool());
+    TriMesh second = first;
+    for (auto f : second.faces()) second.setFaceLabel(f, 7);
+    {
+        cat::OpenOptions o;
+        db::Connection conn(db::parseLocation(where), o, postgres());
+        schema::createAtVersion(conn, 2, "test");
+        conn.run("INSERT INTO collections (name) VALUES ('old')", {}, "test");
+        conn.run("INSERT INTO artifacts (collection_id, inventory, created, modified, modified_by) "
+                 "VALUES ((SELECT id FROM collections WHERE name = 'old'), 'V2-1', 'then', 'then', 'someone')",
+                 {}, "test");
+        int version = 0;
+        for (const TriMesh* mesh : std::initializer_list<const TriMesh*>{&first, &second}) {
+            ++version;
+            const std::string om = io::writeOmBytes(*mesh);
+            conn.run("INSERT INTO meshes (artifact_id, version, is_current, vertices, faces, min_x, min_y, min_z, max_x, max_y, "
+                     "max_z, area, source, created, author, om_bytes, om) VALUES ((SELECT id FROM artifacts), ?, ?, ?, ?, 0, 0, 0, "
+                     "1, 1, 1, 1, 'v2', 'then', 'someone', ?, ?)",
+                     {version, version == 2 ? 1 : 0, QVariant::fromValue<qlonglong>(mesh->n_vertices()),
+                      QVariant::fromValue<qlonglong>(mesh->n_faces()), QVariant::fromValue<qlonglong>(om.size()),
+                      QByteArray(om.data(), static_cast<qsizetype>(om.size()))},
+                     "test");
+        }
+    }
+    Catalogue c = Catalogue::open(where);
+    EXPECT_EQ(c.info().schemaVersion, 3);
+    EXPECT_TRUE(c.check().ok());
+    const auto id = *c.findArtifact("V2-1");
+    for (int version : {1, 2}) {
+        SCOPED_TRACE("mesh version " + std::to_string(version));
+        const TriMesh& want = version == 1 ? first : second;
+        const TriMesh back = c.loadMesh(id, version);
+        ASSERT_EQ(back.n_faces(), want.n_faces());
+        ASSERT_EQ(back.n_vertices(), want.n_vertices());
+        for (auto f : want.faces()) ASSERT_EQ(back.faceLabel(f), want.faceLabel(f));
+        for (auto v : want.vertices()) ASSERT_EQ(back.point(v), want.point(v));
+    }
+    EXPECT_EQ(c.loadMesh(id).faceLabel(*second.faces().begin()), 7);  // the current one
+    c.storeMesh(id, first, "after the upgrade");
+    EXPECT_EQ(c.meshVersions(id).size(), 3u);
     EXPECT_TRUE(c.check().ok());
 }
 
