@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
     bool noHoming = false;
     std::string maxTravel, workOffset;
     int homingDirMask = 0;
+    std::vector<std::string> coordOffsets;
+    double reportIntervalMs = 0;
     app.add_option("--artifacts", artifacts, "Stone tools on the synthetic board")->check(CLI::Range(0, 400));
     app.add_option("--seed", seed, "Seed of the synthetic board");
     app.add_option("--scene", sceneFile, "Scan this board scene file instead (lithoscan-board-scene JSON)");
@@ -74,6 +76,18 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 7));
     app.add_option("--max-travel", maxTravel, "The travel in X,Y mm from the home corner ($130, $131; default 1130,630): "
                                               "a smaller gantry, whose soft limits a large region exceeds");
+    sim::MotionOptions mo;
+    app.add_option("--coord-offset", coordOffsets, "G10 L2 P<P> X Y done by another program (kept in EEPROM): P,X,Y with P 1..6 for G54..G59; repeat for more")
+        ->type_name("P,X,Y");
+    app.add_option("--startup-block", mo.startupBlocks, "A startup block ($N0, $N1) another program stored, e.g. G55: run after every reset and homing")
+        ->type_name("LINE");
+    app.add_option("--status-mask", mo.statusMask, "$10: 1 reports MPos (GRBL's default), 0 WPos; +2 adds the buffer state (Bf:)")->check(CLI::Range(0, 3));
+    app.add_option("--pull-off", mo.pullOff, "$27: homing backs off the switches by this many mm (GRBL's default 1)")->check(CLI::Range(0.0, 20.0));
+    app.add_flag("--limit-pressed,--hard-limit-hit", mo.limitPressed,
+                 "Power on with the carriage on the X limit switch of the homing end, as a hard limit left it: [MSG:Check Limits] after "
+                 "every reset, Pn:X, and ALARM:1 when anything but homing moves it off");
+    app.add_option("--report-interval", reportIntervalMs, "Serve at most one status report every MS ms: a busy controller that merges more '?'")
+        ->check(CLI::Range(0.0, 5000.0));
     CLI11_PARSE(app, argc, argv);
 
     try {
@@ -98,8 +112,15 @@ int main(int argc, char** argv) {
             spheres.push_back(s);
         }
         const sim::SimHeads heads = sim::makeSimHeads(calibSeed);
-        sim::MotionOptions mo;
         mo.homingRequired = !noHoming;
+        mo.reportInterval = reportIntervalMs / 1000.0 * speed;  // simulated seconds
+        for (const auto& c : coordOffsets) {
+            int p = 0;
+            double x = 0, y = 0;
+            if (std::sscanf(c.c_str(), "%d,%lf,%lf", &p, &x, &y) != 3 || p < 1 || p > 6)
+                throw InvalidArgument("--coord-offset wants P,X,Y with P 1..6 (G54..G59), e.g. 2,-300,-150");
+            mo.coordSystems[static_cast<std::size_t>(p - 1)] = std::array<double, 2>{x, y};
+        }
         mo.alarmAfter = alarmAfter;
         mo.resetAfter = resetAfter;
         mo.homingDirMask = homingDirMask;
@@ -176,6 +197,11 @@ int main(int argc, char** argv) {
                     }
                 } else if (r.status == acq::IoStatus::Disconnected) {
                     if (client && !isMotion) hub.linkDown();
+                    // What the client's polling met: GRBL merges '?' (one report for all that
+                    // came before it) and answers none during homing.
+                    if (client && isMotion)
+                        std::cout << "motion: client left: " << grbl.statusRequests() << " status requests, " << grbl.statusReports()
+                                  << " reports" << std::endl;
                     client = false;
                 }
             };

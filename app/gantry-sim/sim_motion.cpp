@@ -46,10 +46,32 @@ GrblSim::GrblSim(MotionOptions options, Output out) : o_(options), out_(std::mov
         o_.softLimits = false;
         x_ = y_ = 0;
     }
+    if (o_.limitPressed) {  // on the X switch at the homing end, where a hard limit left it
+        x_ = o_.homingDirMask & 1 ? o_.xMin : o_.xMax;
+        limitPressed_ = true;
+        state_ = State::Alarm;  // CHECK_LIMITS_AT_INIT
+    }
     mOff_[0] = x_;  // machine position 0, 0 where the controller powered on
     mOff_[1] = y_;
-    g54_[0] = o_.g54X;
-    g54_[1] = o_.g54Y;
+    wcs_[0][0] = o_.g54X;
+    wcs_[0][1] = o_.g54Y;
+    for (std::size_t p = 0; p < o_.coordSystems.size(); ++p)
+        if (o_.coordSystems[p]) {
+            wcs_[p][0] = (*o_.coordSystems[p])[0];
+            wcs_[p][1] = (*o_.coordSystems[p])[1];
+        }
+}
+
+void GrblSim::runStartupBlocks() {
+    // GRBL's system_execute_startup: each stored line is executed and echoed as ">line:ok".
+    for (const auto& block : o_.startupBlocks) {
+        if (block.empty()) continue;
+        std::string answer;
+        capture_ = &answer;
+        gcodeLine(block);
+        capture_ = nullptr;
+        out_(">" + block + ":" + answer + "\r\n");
+    }
 }
 
 bool GrblSim::withinTravel(double bx, double by) const {
@@ -64,7 +86,9 @@ void GrblSim::reset() {
     rx_.clear();
     pendingHomeOk_ = false;
     statusWanted_ = false;
-    g92_[0] = g92_[1] = 0;  // GRBL 1.1 clears G92 on a reset; G54 stays (EEPROM)
+    g92_[0] = g92_[1] = 0;  // GRBL 1.1 clears G92 on a reset; G54..G59 stay (EEPROM)
+    active_ = 0;            // gc_init: G54 and G90 again, until a startup block says otherwise
+    absolute_ = true;
     wcoChanged_ = true;
     if (strayOk_) reply("ok");  // the aborted line's answer comes before the banner
     strayOk_ = false;
@@ -78,11 +102,16 @@ void GrblSim::reset() {
         if (note_) note_("reset while moving: ALARM:3, position lost");
     }
     out_("\r\nGrbl 1.1h ['$' for help]\r\n");
+    if (limitPressed_) {  // CHECK_LIMITS_AT_INIT: a pressed switch keeps the controller in alarm
+        state_ = State::Alarm;
+        reply("[MSG:Check Limits]");
+    }
     if (state_ == State::Alarm || (o_.homingRequired && !homed_)) {
         state_ = State::Alarm;
         reply("[MSG:'$H'|'$X' to unlock]");
     } else {
         state_ = State::Idle;
+        runStartupBlocks();
     }
 }
 
@@ -94,6 +123,8 @@ void GrblSim::powerGlitch() {
     mOff_[0] = x_;  // the controller restarts: machine position 0 where the carriage stands
     mOff_[1] = y_;
     g92_[0] = g92_[1] = 0;
+    active_ = 0;
+    absolute_ = true;
     wcoChanged_ = true;
     state_ = o_.homingRequired ? State::Alarm : State::Idle;
 }
@@ -121,10 +152,16 @@ void GrblSim::statusReport() {
     const double feed = planner_.empty() || state_ == State::Hold ? 0.0 : planner_.front().feed * 60.0;
     const std::size_t rxFree = o_.rxBuffer > rx_.size() ? o_.rxBuffer - rx_.size() : 0;
     ++statusReports_;
-    out_(std::string("<") + s + "|MPos:" + num(machine(x_, 0)) + "," + num(machine(y_, 1)) + ",0.000|Bf:" +
-         std::to_string(o_.plannerBlocks - std::min(planner_.size(), o_.plannerBlocks)) + "," + std::to_string(rxFree) +
-         "|FS:" + std::to_string(static_cast<int>(std::lround(feed))) + ",0" +
-         (wcoChanged_ || reportsSinceWco_ >= 10 ? "|WCO:" + num(wco(0)) + "," + num(wco(1)) + ",0.000" : std::string()) + ">\r\n");
+    // $10 bit 0: machine position, else work position (the host adds WCO back); bit 1: Bf.
+    const bool mpos = (o_.statusMask & 1) != 0;
+    const double px = machine(x_, 0) - (mpos ? 0 : wco(0)), py = machine(y_, 1) - (mpos ? 0 : wco(1));
+    std::string r = std::string("<") + s + (mpos ? "|MPos:" : "|WPos:") + num(px) + "," + num(py) + ",0.000";
+    if (o_.statusMask & 2)
+        r += "|Bf:" + std::to_string(o_.plannerBlocks - std::min(planner_.size(), o_.plannerBlocks)) + "," + std::to_string(rxFree);
+    r += "|FS:" + std::to_string(static_cast<int>(std::lround(feed))) + ",0";
+    if (limitPressed_) r += "|Pn:X";
+    if (wcoChanged_ || reportsSinceWco_ >= 10) r += "|WCO:" + num(wco(0)) + "," + num(wco(1)) + ",0.000";
+    out_(r + ">\r\n");
     if (wcoChanged_ || reportsSinceWco_ >= 10) {
         wcoChanged_ = false;
         reportsSinceWco_ = 0;
@@ -215,11 +252,18 @@ bool GrblSim::processLine(const std::string& raw) {
         if (line == "$H") {
             if (!o_.homingRequired) { reply("error:5"); return true; }
             if (state_ != State::Idle && state_ != State::Alarm) { reply("error:8"); return true; }
-            // Towards the switches: the maximum end unless $23 sets the axis's bit.
-            Block b{x_, y_, o_.homingDirMask & 1 ? o_.xMin : o_.xMax, o_.homingDirMask & 2 ? o_.yMin : o_.yMax, o_.seekFeed / 60.0};
-            b.homing = true;
+            // Towards the switches: the maximum end unless $23 sets the axis's bit; then $27
+            // back off them (limits_go_home's pull-off), which releases a pressed switch.
+            const bool xMin = o_.homingDirMask & 1, yMin = o_.homingDirMask & 2;
+            const double sx = xMin ? o_.xMin : o_.xMax, sy = yMin ? o_.yMin : o_.yMax;
+            Block seek{x_, y_, sx, sy, o_.seekFeed / 60.0};
+            seek.homing = true;
+            Block pull{sx, sy, sx + (xMin ? o_.pullOff : -o_.pullOff), sy + (yMin ? o_.pullOff : -o_.pullOff), o_.seekFeed / 60.0};
+            pull.homing = pull.homingEnd = true;
             state_ = State::Home;
-            plan(b);
+            requestsAtHomingStart_ = statusRequests_;
+            plan(seek);
+            plan(pull);
             pendingHomeOk_ = true;
             return true;
         }
@@ -239,8 +283,8 @@ bool GrblSim::processLine(const std::string& raw) {
         }
         if (line == "$#") {
             auto coord = [&](const char* name, double x, double y) { reply(std::string("[") + name + ":" + num(x) + "," + num(y) + ",0.000]"); };
-            coord("G54", g54_[0], g54_[1]);
-            for (const char* n : {"G55", "G56", "G57", "G58", "G59", "G28", "G30"}) coord(n, 0, 0);
+            for (int p = 0; p < 6; ++p) coord(("G5" + std::to_string(4 + p)).c_str(), wcs_[p][0], wcs_[p][1]);
+            for (const char* n : {"G28", "G30"}) coord(n, 0, 0);
             coord("G92", g92_[0], g92_[1]);
             reply("[TLO:0.000]");
             reply("[PRB:0.000,0.000,0.000:0]");
@@ -248,13 +292,13 @@ bool GrblSim::processLine(const std::string& raw) {
             return true;
         }
         if (line == "$$") {
-            reply("$10=1");
+            reply("$10=" + std::to_string(o_.statusMask));
             reply("$13=0");
             reply("$20=" + std::string(o_.softLimits ? "1" : "0"));
             reply("$21=1");
             reply("$22=" + std::string(o_.homingRequired ? "1" : "0"));
             reply("$23=" + std::to_string(o_.homingDirMask));
-            reply("$27=1.000");
+            reply("$27=" + num(o_.pullOff));
             reply("$110=" + num(o_.maxFeed));
             reply("$111=" + num(o_.maxFeed));
             reply("$120=" + num(o_.accel / 3600.0));
@@ -266,7 +310,20 @@ bool GrblSim::processLine(const std::string& raw) {
             return true;
         }
         if (line == "$G") {
-            reply(std::string("[GC:G1 G54 G17 G21 ") + (absolute_ ? "G90" : "G91") + " G94 M5 M9 T0 F" + num(feed_) + " S0]");
+            reply("[GC:G1 G5" + std::to_string(4 + active_) + " G17 G21 " + (absolute_ ? "G90" : "G91") + " G94 M5 M9 T0 F" + num(feed_) + " S0]");
+            reply("ok");
+            return true;
+        }
+        if (line == "$N") {
+            for (std::size_t i = 0; i < 2; ++i) reply("$N" + std::to_string(i) + "=" + (i < o_.startupBlocks.size() ? o_.startupBlocks[i] : ""));
+            reply("ok");
+            return true;
+        }
+        if (line.rfind("$10=", 0) == 0) {  // the only setting a host may change here
+            int mask = -1;
+            const auto r = std::from_chars(line.data() + 4, line.data() + line.size(), mask);
+            if (r.ec != std::errc() || r.ptr != line.data() + line.size() || mask < 0 || mask > 3) { reply("error:3"); return true; }
+            o_.statusMask = mask;
             reply("ok");
             return true;
         }
@@ -301,6 +358,13 @@ bool GrblSim::processLine(const std::string& raw) {
         reply("error:3");
         return true;
     }
+    return gcodeLine(line);
+}
+
+bool GrblSim::gcodeLine(const std::string& raw) {
+    std::string line;
+    for (char c : raw)
+        if (c != ' ' && c != '\r') line += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
     if (state_ == State::Alarm) {
         reply("error:9");
         return true;
@@ -309,7 +373,7 @@ bool GrblSim::processLine(const std::string& raw) {
     if (!w.parse(line)) { reply("error:1"); return true; }
     int motion = -1;
     bool hasX = false, hasY = false, g92 = false, g921 = false;
-    int g10L = -1, g10P = -1;
+    int g10L = -1, g10P = -1, wcsSelect = -1;
     double vx = 0, vy = 0;
     for (const auto& [c, v] : w.w) {
         if (c == 'G') {
@@ -319,7 +383,8 @@ bool GrblSim::processLine(const std::string& raw) {
             else if (v == 92) g92 = true;
             else if (std::abs(v - 92.1) < 1e-9) g921 = true;
             else if (v == 10) g10L = 0;
-            else if (v == 21 || v == 94 || v == 17 || v == 54) {}
+            else if (v >= 54 && v <= 59 && v == std::floor(v)) wcsSelect = static_cast<int>(v) - 54;
+            else if (v == 21 || v == 94 || v == 17) {}
             else { reply("error:20"); return true; }
         } else if (c == 'X') { hasX = true; vx = v; }
         else if (c == 'Y') { hasY = true; vy = v; }
@@ -331,6 +396,10 @@ bool GrblSim::processLine(const std::string& raw) {
         else { reply("error:20"); return true; }
     }
     const double sx = planner_.empty() ? x_ : planner_.back().x1, sy = planner_.empty() ? y_ : planner_.back().y1;
+    if (wcsSelect >= 0 && wcsSelect != active_) {  // G54..G59: the modal work system
+        active_ = wcsSelect;
+        wcoChanged_ = true;
+    }
     if (g921) {  // G92.1: the G92 offset is cleared
         g92_[0] = g92_[1] = 0;
         wcoChanged_ = true;
@@ -338,17 +407,19 @@ bool GrblSim::processLine(const std::string& raw) {
         return true;
     }
     if (g92) {  // the parser's current position becomes the given work position
-        if (hasX) g92_[0] = machine(sx, 0) - g54_[0] - vx;
-        if (hasY) g92_[1] = machine(sy, 1) - g54_[1] - vy;
+        if (hasX) g92_[0] = machine(sx, 0) - wcs_[active_][0] - vx;
+        if (hasY) g92_[1] = machine(sy, 1) - wcs_[active_][1] - vy;
         wcoChanged_ = true;
         reply("ok");
         return true;
     }
-    if (g10L >= 0) {  // G10 L2 P1: G54 = the given machine position; L20: the current position = the given
+    if (g10L >= 0) {  // G10 L2 Pn: the system's offset = the given values; L20: the current position = the given
         if (g10L != 2 && g10L != 20) { reply("error:28"); return true; }
-        if (g10P != 0 && g10P != 1) { reply("error:29"); return true; }  // only G54 is simulated
-        if (hasX) g54_[0] = g10L == 2 ? vx : machine(sx, 0) - g92_[0] - vx;
-        if (hasY) g54_[1] = g10L == 2 ? vy : machine(sy, 1) - g92_[1] - vy;
+        if (g10P < 0) { reply("error:28"); return true; }               // P is required
+        if (g10P > 6) { reply("error:29"); return true; }               // P0 is the active system
+        double* sys = wcs_[g10P == 0 ? active_ : g10P - 1];
+        if (hasX) sys[0] = g10L == 2 ? vx : machine(sx, 0) - g92_[0] - vx;
+        if (hasY) sys[1] = g10L == 2 ? vy : machine(sy, 1) - g92_[1] - vy;
         wcoChanged_ = true;
         reply("ok");
         return true;
@@ -407,8 +478,9 @@ double GrblSim::along(const Block& b, double t) const {
 void GrblSim::advance(double dt) {
     // The main loop serves one report for every '?' that came since the last; none while
     // homing or halted by a critical alarm.
-    if (statusWanted_ && !pendingHomeOk_ && !critical_) {
+    if (statusWanted_ && !pendingHomeOk_ && !critical_ && t_ - lastReport_ >= o_.reportInterval) {
         statusWanted_ = false;
+        lastReport_ = t_;
         statusReport();
     }
     if (state_ == State::Hold || state_ == State::Alarm) {
@@ -440,17 +512,32 @@ void GrblSim::advance(double dt) {
             y_ = b.y0 + (b.y1 - b.y0) * (s1 / b.length);
         }
         if (segment_ && (s1 != s0)) segment_(MotionSegment{px, py, x_, y_, t_});
+        if (limitPressed_ && s1 != s0) {
+            // Leaving a pressed switch changes its pin: outside homing (whose pull-off is meant
+            // to release it) GRBL takes any limit pin change for a hard limit.
+            limitPressed_ = false;
+            if (!b.homing) {
+                if (note_) note_("the carriage left the pressed limit switch outside homing: ALARM:1");
+                alarm(1, true);
+                return;
+            }
+        }
         if (b.elapsed >= b.duration) {
             x_ = b.x1;
             y_ = b.y1;
-            const bool homing = b.homing;
+            const bool homed = b.homingEnd;
             planner_.pop_front();
-            if (homing) {
+            if (homed) {
                 homed_ = true;
-                mOff_[0] = o_.xMax;  // the travel is -max_travel..0 in machine coordinates
+                // The travel is -max_travel..0 in machine coordinates, and the carriage stands
+                // $27 inside it: at -$27 towards a maximum-end switch, $27 - max_travel towards
+                // a minimum-end one. Both put the board frame's maximum at machine 0.
+                mOff_[0] = o_.xMax;
                 mOff_[1] = o_.yMax;
                 pendingHomeOk_ = false;
                 state_ = State::Idle;
+                if (note_) note_(std::to_string(statusRequests_ - requestsAtHomingStart_) + " status requests during homing, none answered");
+                runStartupBlocks();  // GRBL runs them after a successful homing cycle
                 reply("ok");
                 processLines();
             }

@@ -129,12 +129,13 @@ TEST(GantrySimMotion, BehavesAsGrbl11ForTheClient) {
     const auto locked = c.command("G1 X10 F1000", 1s);
     EXPECT_EQ(locked.error, 9);
     ASSERT_FALSE(c.home(10s));
-    // GRBL's machine frame after homing ($23=0: the switches at the maximum end): 0 at home,
-    // -max_travel at the other end. The carriage is at the board frame's 1090, 590.
-    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], 0.0);
-    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[1], 0.0);
-    EXPECT_NEAR(rig.grbl->x(), 1090.0, 1e-9);
-    ASSERT_TRUE(c.command("G92 X1090 Y590", 1s).ok);  // the board frame as the work frame
+    // GRBL's machine frame after homing ($23=0: the switches at the maximum end): 0 at the
+    // switches, -max_travel at the other end; the pull-off ($27=1) leaves the carriage at -1, -1,
+    // the board frame's 1089, 589.
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], -1.0);
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[1], -1.0);
+    EXPECT_NEAR(rig.grbl->x(), 1089.0, 1e-9);
+    ASSERT_TRUE(c.command("G92 X1089 Y589", 1s).ok);  // the board frame as the work frame
     // Stream many short moves: character counting keeps the 127 usable bytes from overflowing.
     for (int i = 0; i < 60; ++i) c.moveTo(10.0 + i, 20.0 + (i % 3), 6000);
     EXPECT_LE(c.bytesInFlight(), 127u);
@@ -205,7 +206,7 @@ TEST(GantrySimMotion, ASoftLimitIsCriticalUntilAResetAndTheUnlock) {
     const auto st = c.queryStatus(1s);
     ASSERT_TRUE(st);
     EXPECT_EQ(st->state, GrblState::Idle);       // unlocked by the $X
-    EXPECT_DOUBLE_EQ(st->mpos[0], 0.0);          // a soft limit keeps the position
+    EXPECT_DOUBLE_EQ(st->mpos[0], -1.0);         // a soft limit keeps the position (the pull-off's)
     EXPECT_TRUE(c.command("G1 X-10 F3000", 1s).ok);
     ASSERT_FALSE(c.waitIdle(10s));
     EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], -10.0);
@@ -367,7 +368,7 @@ TEST(GantrySimMotion, LinesBeyondEightyCharactersAreRefusedAndNeverSent) {
     std::uint8_t buf[256];
     const auto r = rig.line.read(buf, 0ms);
     EXPECT_EQ(std::string(reinterpret_cast<const char*>(buf), r.bytes), "error:11\r\n");
-    EXPECT_NEAR(rig.grbl->x(), 1090.0, 1e-9);  // not executed
+    EXPECT_NEAR(rig.grbl->x(), 1089.0, 1e-9);  // not executed (the carriage where homing left it)
     // 79 characters and the newline are read and executed.
     EXPECT_TRUE(c.command("G1X-10." + std::string(67, '0') + "F3000", 1s).ok);
     ASSERT_FALSE(c.waitIdle(10s));
@@ -401,5 +402,149 @@ TEST(GantrySimMotion, StatusRequestsMergeAndHomingAnswersNone) {
     }
     ASSERT_TRUE(c.waitReply(home, 20s));
     ASSERT_FALSE(c.waitIdle(5s));
-    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], 0.0);
+    EXPECT_DOUBLE_EQ(c.lastStatus()->mpos[0], -1.0);  // the pull-off
+}
+
+// GRBL's homing ends $27 away from the switches (limits_go_home's pull-off): machine -$27 with
+// the switches at the maximum end, $27 - max_travel at the minimum end ($23 bits set).
+TEST(GantrySimMotion, HomingBacksOffTheSwitchesByThePullOff) {
+    MotionOptions o;
+    o.pullOff = 5;
+    MotionRig toMax(o);
+    GrblClient a(toMax.line);
+    ASSERT_FALSE(a.connect());
+    ASSERT_FALSE(a.home(10s));
+    EXPECT_DOUBLE_EQ(a.lastStatus()->mpos[0], -5.0);
+    EXPECT_DOUBLE_EQ(a.lastStatus()->mpos[1], -5.0);
+    EXPECT_NEAR(toMax.grbl->x(), 1085.0, 1e-9);
+    EXPECT_EQ(a.readSettings(1s)->at(27), "5.000");
+
+    o.homingDirMask = 3;
+    MotionRig toMin(o);
+    GrblClient b(toMin.line);
+    ASSERT_FALSE(b.connect());
+    ASSERT_FALSE(b.home(10s));
+    EXPECT_DOUBLE_EQ(b.lastStatus()->mpos[0], 5.0 - 1130.0);
+    EXPECT_DOUBLE_EQ(b.lastStatus()->mpos[1], 5.0 - 630.0);
+    EXPECT_NEAR(toMin.grbl->x(), -35.0, 1e-9);  // the switch at the board frame's -40, 5 mm off it
+    // The same machine frame either way: machine 0 is the board frame's maximum end (G54 is 0).
+    ASSERT_TRUE(b.command("G1 X-10 Y-10 F6000", 1s).ok);
+    ASSERT_FALSE(b.waitIdle(20s));
+    EXPECT_NEAR(toMin.grbl->x(), 1080.0, 1e-9);
+}
+
+// G54..G59 with G10 L2 Pn (P0: the active one), kept across a reset that selects G54 again;
+// `$#` lists all six; WCO is the active system plus G92. A startup block (another program's
+// `$N0=G55`) selects G55 again after every reset that does not end in the alarm lock and after
+// homing, echoed ">G55:ok".
+TEST(GantrySimMotion, WorkSystemsG54ToG59AndTheirStartupBlock) {
+    MotionOptions o;
+    o.coordSystems[2] = std::array<double, 2>{-700, -100};  // G56 left by another program
+    o.startupBlocks = {"G55"};
+    MotionRig rig(o);
+    GrblClient c(rig.line);
+    std::vector<std::string> pushed;
+    c.onPushedLine([&](std::string_view l) { pushed.emplace_back(l); });
+    ASSERT_FALSE(c.connect());  // in the homing lock: no startup block yet
+    EXPECT_EQ(std::find(pushed.begin(), pushed.end(), ">G55:ok"), pushed.end());
+    ASSERT_FALSE(c.home(10s));
+    EXPECT_NE(std::find(pushed.begin(), pushed.end(), ">G55:ok"), pushed.end());  // after homing
+    ASSERT_TRUE(c.command("G10 L2 P2 X-300 Y-150", 1s).ok);
+    EXPECT_EQ(c.command("G10 L2 P7 X0 Y0", 1s).error, 29);
+    EXPECT_EQ(c.command("G10 L2 X0 Y0", 1s).error, 28);
+    auto st = c.queryStatus(1s);
+    ASSERT_TRUE(st && st->wcoInReport);
+    EXPECT_DOUBLE_EQ(st->wco[0], -300.0);  // G55 is active
+    EXPECT_DOUBLE_EQ(st->wco[1], -150.0);
+    ASSERT_TRUE(c.command("G56", 1s).ok);
+    st = c.queryStatus(1s);
+    ASSERT_TRUE(st && st->wcoInReport);
+    EXPECT_DOUBLE_EQ(st->wco[0], -700.0);
+    ASSERT_TRUE(c.command("G10 L2 P0 X-710", 1s).ok);  // P0: the active system, G56
+    ASSERT_TRUE(c.command("G92 X0 Y0", 1s).ok);       // on top of it: the work position is 0 here
+    st = c.queryStatus(1s);
+    ASSERT_TRUE(st && st->wcoInReport);
+    EXPECT_NEAR(st->wpos(0), 0.0, 1e-9);
+    EXPECT_NEAR(st->wco[0], -1.0, 1e-9);  // WCO = G56 + G92 = the machine position
+    const auto offsets = c.readOffsets(1s);
+    ASSERT_TRUE(offsets);
+    EXPECT_EQ(offsets->at("G54"), "0.000,0.000,0.000");
+    EXPECT_EQ(offsets->at("G55"), "-300.000,-150.000,0.000");
+    EXPECT_EQ(offsets->at("G56"), "-710.000,-100.000,0.000");
+    EXPECT_EQ(offsets->at("G59"), "0.000,0.000,0.000");
+    EXPECT_EQ(offsets->at("G92"), "709.000,99.000,0.000");
+    // A reset: G92 cleared, G54 selected, then the startup block's G55; the offsets stay.
+    pushed.clear();
+    ASSERT_FALSE(c.connect());
+    EXPECT_NE(std::find(pushed.begin(), pushed.end(), ">G55:ok"), pushed.end());
+    st = c.lastStatus();  // connect()'s report, the first after the reset: it carries WCO
+    ASSERT_TRUE(st && st->wcoInReport);
+    EXPECT_DOUBLE_EQ(st->wco[0], -300.0);
+    EXPECT_EQ(c.readOffsets(1s)->at("G56"), "-710.000,-100.000,0.000");
+}
+
+// $10=0: reports carry WPos, not MPos (bit 1 adds Bf:); the client adds the WCO it last saw
+// back, so its machine position and rest detection are the same as with MPos.
+TEST(GantrySimMotion, WorkPositionReportsAreReadWithTheirOffset) {
+    MotionOptions o;
+    o.statusMask = 0;
+    o.g54X = -500;
+    o.g54Y = -200;
+    MotionRig rig(o);
+    GrblClient c(rig.line);
+    ASSERT_FALSE(c.connect());
+    ASSERT_FALSE(c.home(10s));
+    EXPECT_EQ(c.readSettings(1s)->at(10), "0");
+    c.moveTo(100, 50, 6000);  // work frame: G54
+    ASSERT_FALSE(c.waitIdle(20s));
+    const auto st = c.queryStatus(1s);
+    ASSERT_TRUE(st);
+    EXPECT_NE(st->raw.find("|WPos:100.000,50.000,"), std::string::npos) << st->raw;
+    EXPECT_EQ(st->raw.find("MPos"), std::string::npos) << st->raw;
+    EXPECT_EQ(st->raw.find("Bf:"), std::string::npos) << st->raw;
+    EXPECT_DOUBLE_EQ(st->mpos[0], -400.0);
+    EXPECT_NEAR(rig.grbl->x(), 1090.0 - 400.0, 1e-9);
+    ASSERT_TRUE(c.command("$10=3", 1s).ok);  // MPos and the buffer state
+    const auto both = c.queryStatus(1s);
+    ASSERT_TRUE(both);
+    EXPECT_NE(both->raw.find("|MPos:-400.000,-150.000,"), std::string::npos) << both->raw;
+    EXPECT_GE(both->plannerFree, 0);
+}
+
+// A hard limit hit before the controller was switched off: at power-on the X switch is still
+// pressed. GRBL (CHECK_LIMITS_AT_INIT) says [MSG:Check Limits] after every reset and stays in
+// the alarm lock, reports Pn:X; `$X` unlocks, but moving off the switch changes its pin, which
+// GRBL takes for a hard limit (ALARM:1, critical). Homing starts from the switch and backs off it.
+TEST(GantrySimMotion, APressedLimitSwitchAlarmsOnAnyMoveButHoming) {
+    MotionOptions o;
+    o.limitPressed = true;
+    MotionRig rig(o);
+    GrblClient c(rig.line);
+    std::vector<std::string> pushed;
+    c.onPushedLine([&](std::string_view l) { pushed.emplace_back(l); });
+    ASSERT_FALSE(c.connect());
+    EXPECT_NE(std::find(pushed.begin(), pushed.end(), "[MSG:Check Limits]"), pushed.end());
+    ASSERT_TRUE(c.lastStatus());
+    EXPECT_EQ(c.lastStatus()->state, GrblState::Alarm);
+    EXPECT_EQ(c.lastStatus()->pins, "X");
+    ASSERT_FALSE(c.unlock());
+    c.moveTo(-20, 0, 3000);
+    const auto f = c.waitIdle(5s);
+    EXPECT_EQ(f.kind, GrblFailure::Kind::Alarm);
+    EXPECT_EQ(c.alarm(), 1);
+    EXPECT_TRUE(c.criticalAlarm());
+    ASSERT_FALSE(c.resetAfterAlarm(2s));
+    // Released now (the carriage moved off it before stopping): homing finds the switch again.
+    MotionRig fresh(o);
+    GrblClient h(fresh.line);
+    ASSERT_FALSE(h.connect());
+    ASSERT_FALSE(h.home(10s));
+    const auto st = h.queryStatus(1s);
+    ASSERT_TRUE(st);
+    EXPECT_EQ(st->state, GrblState::Idle);
+    EXPECT_TRUE(st->pins.empty()) << st->raw;
+    EXPECT_DOUBLE_EQ(st->mpos[0], -1.0);
+    h.moveTo(-300, -100, 6000);
+    ASSERT_FALSE(h.waitIdle(20s));  // no alarm: the pull-off released the switch
+    EXPECT_FALSE(h.alarm());
 }
