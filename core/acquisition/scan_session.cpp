@@ -329,8 +329,14 @@ struct ScanSession::Impl {
         }
         controllerOffsets = std::move(*o);
         grbl->setReportsInInches(settingOn(13));
+        // A limit switch still pressed (a hard limit hit before the controller was switched off;
+        // GRBL says [MSG:Check Limits] and reports Pn:X/Y/Z): homing starts from a switch and
+        // backs off it, but any other move off it is a pin change GRBL takes for a hard limit.
+        const auto now = grbl->queryStatus(milliseconds(1000));
+        const std::string pressed = now ? limitPins(now->pins) : std::string();
         if (settingOn(22)) {
             if (opt.noHoming) log("homing is enabled on the controller ($22=1): homing anyway, --no-homing is for controllers without it");
+            if (!pressed.empty()) log("motion: a limit switch is pressed (Pn:" + pressed + "): homing starts from it and backs off it");
             const double travelX = setting(130), travelY = setting(131);
             if (!(travelX > 0 && travelY > 0))
                 throw Error("motion controller: its settings give no travel ($130, $131), so the board cannot be placed in it");
@@ -350,6 +356,10 @@ struct ScanSession::Impl {
             throw Error("motion controller: homing is disabled ($22=0), so the gantry cannot find the board's origin by itself. "
                         "If it has limit switches, enable homing with $22=1; if not, place the carriage at the board's corner (0, 0) "
                         "and scan with --no-homing, which takes that position as the origin");
+        if (!pressed.empty())
+            throw Error("motion controller: a limit switch is pressed (Pn:" + pressed + "), and without homing ($22=0) the gantry "
+                        "cannot move off it: GRBL would take the switch opening for a hard limit (ALARM:1). Switch the controller "
+                        "off, move the carriage off the switch by hand to the board's corner, and scan again; nothing was moved");
         if (const auto st = grbl->queryStatus(milliseconds(1000)); st && st->state == GrblState::Alarm)
             if (auto f = grbl->unlock()) throw Error("motion controller: " + f.message);
         grbl->clearAlarm();
@@ -361,6 +371,14 @@ struct ScanSession::Impl {
         log("homing is disabled ($22=0): the carriage's start position is the board's origin (0, 0); session.json says so, "
             "and the calibration of this session must not be reused after the gantry is switched off");
         setState(SessionState::Homed, "origin at the start position (no homing)");
+    }
+
+    // The limit pins among a report's Pn: letters (X, Y, Z; P probe, D door, H hold ... are not).
+    static std::string limitPins(const std::string& pins) {
+        std::string out;
+        for (const char c : pins)
+            if (c == 'X' || c == 'Y' || c == 'Z') out += c;
+        return out;
     }
 
     double setting(int n) const {
