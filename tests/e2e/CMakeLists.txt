@@ -16,7 +16,7 @@ endfunction()
 
 lithoscan_e2e_test(test_e2e_cli SOURCES test_cli.cpp test_cli_fill_holes.cpp LIBS lithoscan_io lithoscan_mesh)
 # The gantry (issue 5): lithoscan-gantry-sim on pseudo-terminals, lithoscan-cli scan against it.
-lithoscan_e2e_test(test_e2e_gantry SOURCES test_gantry.cpp LIBS lithoscan_acquisition lithoscan_synthetic lithoscan_io)
+lithoscan_e2e_test(test_e2e_gantry SOURCES test_gantry.cpp test_gantry_grbl.cpp LIBS lithoscan_acquisition lithoscan_synthetic lithoscan_io)
 # From board to artifacts (issue 6): calibrate and process against the simulator.
 lithoscan_e2e_test(test_e2e_processing SOURCES test_processing.cpp LIBS lithoscan_acquisition lithoscan_synthetic lithoscan_io lithoscan_geometry)
 # The catalogue from the command line (issue 14), on SQLite and on the tests' PostgreSQL server.

@@ -19,6 +19,8 @@ public:
 
     bool ready() const { return child_.log().find("ready") != std::string::npos; }
     std::string log() const { return child_.log(); }
+    // Waits up to `seconds` for `text` in the simulator's output (what it says when a client leaves).
+    bool waitForLog(const std::string& text, double seconds) { return child_.waitForLog(text, seconds); }
     std::string motion() const { return motion_.string(); }
     std::string sensors() const { return sensors_.string(); }
 

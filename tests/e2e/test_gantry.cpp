@@ -20,6 +20,7 @@
 #include "acquisition/pty.h"
 #include "acquisition/scan_session.h"
 #include "acquisition/transport.h"
+#include "e2e/gantry_fixtures.h"
 #include "e2e/run_command.h"
 #include "e2e/sim_process.h"
 #include "io/mesh_io.h"
@@ -31,46 +32,11 @@ using namespace lithoscan;
 using lithoscan::test::runCommand;
 using lithoscan::test::ScratchDir;
 using lithoscan::test::SimProcess;
-
-namespace {
-
-// A small board and a region around its first tool, widened in y to three scan lines.
-struct Scene {
-    std::string file, region;
-};
-
-Scene makeScene(const ScratchDir& dir) {
-    synth::BoardOptions o;
-    o.artifacts = 2;
-    o.seed = 11;
-    o.maxLength = 60;
-    const auto scene = synth::makeBoardScene(o);
-    const auto path = dir / "scene.json";
-    synth::writeBoardScene(path, scene);
-    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
-    for (const auto& p : scene.artifacts[0].footprint) {
-        x0 = std::min(x0, p.x()); y0 = std::min(y0, p.y());
-        x1 = std::max(x1, p.x()); y1 = std::max(y1, p.y());
-    }
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "%.1f,%.1f,%.1f,%.1f", std::max(0.0, x0 - 5), std::max(0.0, y0 - 60), std::min(1050.0, x1 + 5),
-                  std::min(550.0, std::max(0.0, y0 - 60) + 170));
-    return {path.string(), buf};
-}
-
-test::CommandResult scan(const SimProcess& sim, const std::filesystem::path& session, const std::string& region,
-                         const ScratchDir& dir, const std::string& extra = "") {
-    return runCommand(LITHOSCAN_CLI, "scan --quiet --motion '" + sim.motion() + "' --sensors '" + sim.sensors() + "' --session '" +
-                                         session.string() + "' --region " + region + " --pitch 0.5 " + extra,
-                      dir.path());
-}
-
-std::size_t expectedProfiles(const std::filesystem::path& session) {
-    const auto j = nlohmann::json::parse(test::slurp(session / "session.json"));
-    return j["profiles_expected"].get<std::size_t>();
-}
-
-}  // namespace
+using lithoscan::test::Scene;
+using lithoscan::test::makeScene;
+using lithoscan::test::scan;
+using lithoscan::test::scanWithin;
+using lithoscan::test::expectedProfiles;
 
 TEST(Gantry, CleanScanKeepsEveryProfileExactlyOnce) {
     ScratchDir dir;
@@ -226,20 +192,6 @@ TEST(Gantry, AScanKilledHalfwayResumesToTheSamePoints) {
     EXPECT_EQ(after.profiles, expected);
     EXPECT_EQ(test::slurp(session / "points.ply"), test::slurp(dir / "clean" / "points.ply"));
 }
-
-namespace {
-
-// Issue 16: a critical alarm ends the scan at once, named, with the journal kept. The scan runs
-// under timeout(1): a session that loops reconnecting and homing never ends, and fails here.
-test::CommandResult scanWithin(int seconds, const SimProcess& sim, const std::filesystem::path& session, const std::string& region,
-                               const ScratchDir& dir, const std::string& extra = "") {
-    return runCommand("/usr/bin/timeout", "--kill-after=5 " + std::to_string(seconds) + " '" LITHOSCAN_CLI "' scan --quiet --motion '" +
-                                              sim.motion() + "' --sensors '" + sim.sensors() + "' --session '" + session.string() +
-                                              "' --region " + region + " --pitch 0.5 " + extra,
-                      dir.path());
-}
-
-}  // namespace
 
 TEST(Gantry, AHardLimitAlarmStopsTheScanWithAResumableJournal) {
     ScratchDir dir;
