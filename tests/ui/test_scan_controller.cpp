@@ -14,7 +14,11 @@
 //     happened, and the controller ends in Failed (resumable), not hung; a link that drops and
 //     comes back ends the scan Done or Failed, never hung, and a lost link is told at once with
 //     the cables to check; a missing port is reported at Connect, and a work folder that
-//     cannot be made at once (not by ending the application).
+//     cannot be made at once (not by ending the application);
+//   - the way out of an alarm (issue 16): on a controller whose limit switch is still pressed,
+//     Unlock resets and unlocks it and says the switch is pressed, Home homes off it (Idle at
+//     the pull-off); neither runs before Connect or while the other runs; Home on a controller
+//     without homing ($22=0) fails in words.
 // Waits have generous deadlines as a safety net only: no pass/fail depends on a duration.
 #include <QDir>
 #include <QFile>
@@ -382,6 +386,67 @@ private slots:
         QVERIFY(c.canResume());
         QTRY_VERIFY_WITH_TIMEOUT(!c.busy(), kLong);
         QCOMPARE(ScanController::unfinishedSessions(s.workFolder), QStringList{c.sessionFolder()});
+    }
+
+    void unlockAndHomeAreTheWayOutOfAnAlarm() {
+        const std::filesystem::path work = dir_.filePath(QStringLiteral("unlock")).toStdString();
+        std::filesystem::create_directories(work);
+        pipeline::SimulatedGantry sim(work, "pressed", {"--artifacts", "1", "--seed", "4", "--speed", "100", "--hard-limit-hit"});
+        ScanController c;
+        ScanSettings s;
+        s.demoGantry = false;
+        s.motionPort = QString::fromStdString(sim.motion());
+        s.sensorsPort = QString::fromStdString(sim.sensors());
+        s.workFolder = QString::fromStdString(work.string());
+        c.setSettings(s);
+        QSignalSpy problems(&c, &ScanController::problem);
+        QSignalSpy finished(&c, &ScanController::motionActionFinished);
+        QVERIFY(!c.canDriveMotion());
+        c.unlockGantry();  // not connected: refused in words, nothing started
+        QCOMPARE(problems.count(), 1);
+        QVERIFY(!c.busy());
+        c.connectGantry();
+        QCOMPARE(c.state(), State::Connected);
+        QVERIFY(c.canDriveMotion());
+
+        c.unlockGantry();
+        QVERIFY(c.busy());
+        QVERIFY(!c.canDriveMotion());
+        c.homeGantry();  // while the unlock runs: refused, no second job
+        QVERIFY(finished.wait(kLong) || finished.count() == 1);
+        QCOMPARE(finished.count(), 1);
+        QVERIFY2(finished.at(0).at(0).toBool(), qPrintable(finished.at(0).at(1).toString()));
+        const QString unlocked = finished.at(0).at(1).toString();
+        QVERIFY2(unlocked.contains(QLatin1String("Unlocked ($X)")), qPrintable(unlocked));
+        QVERIFY2(unlocked.contains(QLatin1String("reports Idle")), qPrintable(unlocked));
+        QVERIFY2(unlocked.contains(QLatin1String("limit switch is still pressed (Pn:X)")), qPrintable(unlocked));
+        QTRY_VERIFY_WITH_TIMEOUT(c.canDriveMotion(), kLong);
+
+        c.homeGantry();
+        QVERIFY(finished.wait(kLong) || finished.count() == 2);
+        QCOMPARE(finished.count(), 2);
+        const QString homed = finished.at(1).at(1).toString();
+        QVERIFY2(finished.at(1).at(0).toBool(), qPrintable(homed));
+        QVERIFY2(homed.contains(QLatin1String("Homed ($H)")), qPrintable(homed));
+        // Idle $27 (1 mm) off the switches, which homing released.
+        QVERIFY2(homed.contains(QLatin1String("reports Idle at machine position -1.000, -1.000")), qPrintable(homed));
+        QVERIFY2(!homed.contains(QLatin1String("still pressed")), qPrintable(homed));
+        QCOMPARE(problems.count(), 1);
+        QCOMPARE(c.state(), State::Connected);
+        QTRY_VERIFY_WITH_TIMEOUT(!c.busy(), kLong);
+
+        // A controller without homing cannot home: the failure says why.
+        pipeline::SimulatedGantry plain(work, "nohoming", {"--artifacts", "0", "--speed", "100", "--homing-disabled"});
+        s.motionPort = QString::fromStdString(plain.motion());
+        s.sensorsPort = QString::fromStdString(plain.sensors());
+        c.setSettings(s);
+        c.homeGantry();
+        QVERIFY(finished.wait(kLong) || finished.count() == 3);
+        QCOMPARE(finished.count(), 3);
+        QVERIFY(!finished.at(2).at(0).toBool());
+        QVERIFY2(finished.at(2).at(1).toString().contains(QLatin1String("homing is disabled")), qPrintable(finished.at(2).at(1).toString()));
+        QCOMPARE(problems.count(), 2);
+        QTRY_VERIFY_WITH_TIMEOUT(!c.busy(), kLong);
     }
 };
 

@@ -11,6 +11,7 @@
 #include "acquisition/scan_session.h"
 #include "base/error.h"
 #include "pipeline/calibration_job.h"
+#include "pipeline/motion_actions.h"
 #include "pipeline/simulated_gantry.h"
 #include "processing/board_points.h"
 #include "processing/head_calibration.h"
@@ -475,6 +476,46 @@ void ScanController::stop() {
     if (thread_.joinable()) thread_.request_stop();
     std::lock_guard lock(worker_->mutex);
     if (worker_->session) worker_->session->resume();  // a paused session must wake to stop
+}
+
+bool ScanController::canDriveMotion() const noexcept {
+    if (busy()) return false;
+    return state_ == State::Connected || state_ == State::Stopped || state_ == State::Done || state_ == State::Failed;
+}
+
+QString ScanController::motionPortForJob() {
+    if (!settings_.demoGantry) return settings_.motionPort;
+    std::lock_guard lock(worker_->mutex);
+    return worker_->gantry ? QString::fromStdString(worker_->gantry->motion()) : QString();
+}
+
+void ScanController::unlockGantry() { motionAction(false); }
+void ScanController::homeGantry() { motionAction(true); }
+
+void ScanController::motionAction(bool home) {
+    if (refuseWhileBusy()) return;
+    const QString port = motionPortForJob();
+    if (!canDriveMotion() || port.isEmpty()) {
+        emit problem(tr("The gantry is not connected."), tr("Press Connect first."));
+        return;
+    }
+    pipeline::MotionActionOptions o;
+    o.motionPort = port.toStdString();
+    run(home ? tr("Homing the arm: reset, then $H...") : tr("Unlocking the motion controller: reset, then $X..."),
+        [this, o, home](std::stop_token) {
+            const pipeline::MotionActionResult r = home ? pipeline::homeController(o) : pipeline::unlockController(o);
+            finish([this, r, home] {
+                const QString message = QString::fromStdString(r.message);
+                emit logMessage(message);
+                if (!r.ok)
+                    emit problem(home ? tr("Homing failed: %1").arg(message) : tr("Unlocking failed: %1").arg(message),
+                                 tr("Check that the gantry is switched on and its cables are plugged in, and that nothing "
+                                    "blocks the arm; then try again."));
+                // Homed, the position is known again: the scan may start afresh or resume.
+                if (r.ok && home && (state_ == State::Failed || state_ == State::Done)) setState(State::Connected);
+                emit motionActionFinished(r.ok, message);
+            });
+        });
 }
 
 void ScanController::flushPoints() {

@@ -8,7 +8,9 @@
 //     last block of a step comes before the signal that the step ended;
 //   - state changes, progress with the time left, log lines in plain words;
 //   - a problem (an unplugged cable, a device alarm) with what to do about it; a lost link is
-//     reported when it is lost, while the session reconnects by itself (and again if it cannot).
+//     reported when it is lost, while the session reconnects by itself (and again if it cannot);
+//   - the way out after an alarm (issue 16): Unlock ($X) and Home ($H), core's motion actions
+//     (core/pipeline/motion_actions.h) in the worker, each ending in motionActionFinished.
 // With "Demo gantry" it lays the demo board and runs lithoscan-gantry-sim in the background
 // (core/pipeline/simulated_gantry.h): the calibration spheres for Calibrate, the board for Scan.
 // Sessions live in `workFolder/sessions`; an unfinished one resumes from its journal.
@@ -61,6 +63,9 @@ public:
     bool busy() const noexcept;  // a job runs in the worker
     bool calibrated() const noexcept { return !calibrationFile_.isEmpty(); }
     bool canResume() const noexcept { return resumable_ && !sessionFolder_.isEmpty(); }
+    // Unlock and Home may be asked for: a gantry is chosen and nothing runs (Connected, or a
+    // scan that stopped, ended or failed, as after an alarm).
+    bool canDriveMotion() const noexcept;
 
     QString sessionFolder() const { return sessionFolder_; }       // the last board session
     QString calibrationFile() const { return calibrationFile_; }   // calibration.json in use
@@ -86,6 +91,10 @@ public slots:
     void pause();
     void resume();
     void stop();
+    // GRBL's way out of an alarm lock: a soft reset and `$X` (the position not trusted), or a
+    // soft reset and `$H` (the position found again; Connected afterwards).
+    void unlockGantry();
+    void homeGantry();
 
 signals:
     void stateChanged(lithoscan::ui::ScanController::State state);
@@ -97,6 +106,8 @@ signals:
     void calibrationFinished(bool ok, const QStringList& lines);
     void scanFinished(const QString& sessionFolder);
     void problem(const QString& message, const QString& whatToDo);
+    // An Unlock or Home ended: what was done and where the gantry stands, or why not.
+    void motionActionFinished(bool ok, const QString& message);
 
 private:
     struct Worker;
@@ -109,6 +120,8 @@ private:
     void scanJob(const QString& folder, bool resume, bool liveCalibrated, std::stop_token stop);
     void boardScan(const QString& folder, bool resume, std::stop_token stop);
     void replayJournal(const QString& folder);  // a resumed session's points taken before, for the page
+    QString motionPortForJob();  // the demo simulator's or the chosen one
+    void motionAction(bool home);  // Unlock (false) or Home (true) in the worker
 
     ScanSettings settings_;
     ScanSettings settingsForJob_;  // what the running job uses (its ports, its region)

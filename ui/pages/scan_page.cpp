@@ -62,6 +62,15 @@ ScanPage::ScanPage(ScanController& controller, QWidget* parent) : QWidget(parent
     sensors_->setToolTip(tr("The sensor hub's port (the four laser heads)."));
     refresh_ = button(tr("Refresh"), "refreshPorts", tr("List the serial ports again"), gantryBox);
     connect_ = button(tr("&Connect"), "connectGantry", tr("Connect to the gantry (the demo starts its simulator)"), gantryBox);
+    // The way out of GRBL's alarm lock (issue 16): GRBL wants a reset, then $X or $H.
+    unlock_ = button(tr("Un&lock"), "unlockGantry",
+                     tr("After an alarm: reset the motion controller and unlock it ($X). The arm may move again, but its "
+                        "position is not trusted until it is homed"),
+                     gantryBox);
+    home_ = button(tr("H&ome"), "homeGantry",
+                   tr("Reset the motion controller and home the arm ($H), so that it knows its position again; "
+                      "it backs off a limit switch it stands on"),
+                   gantryBox);
     auto* gantryForm = new QFormLayout(gantryBox);
     gantryForm->addRow(demo_);
     gantryForm->addRow(serial_);
@@ -71,6 +80,10 @@ ScanPage::ScanPage(ScanController& controller, QWidget* parent) : QWidget(parent
     gantryButtons->addWidget(refresh_);
     gantryButtons->addWidget(connect_);
     gantryForm->addRow(gantryButtons);
+    auto* alarmButtons = new QHBoxLayout;
+    alarmButtons->addWidget(unlock_);
+    alarmButtons->addWidget(home_);
+    gantryForm->addRow(alarmButtons);
     demo_->setChecked(true);
 
     auto* calBox = new QGroupBox(tr("Calibration"), this);
@@ -155,6 +168,17 @@ ScanPage::ScanPage(ScanController& controller, QWidget* parent) : QWidget(parent
         else
             controller_.disconnectGantry();
     });
+    connect(unlock_, &QPushButton::clicked, this, [this] {
+        applySettings();
+        controller_.unlockGantry();
+        updateButtons();  // busy now: no second step until this one ends
+    });
+    connect(home_, &QPushButton::clicked, this, [this] {
+        applySettings();
+        controller_.homeGantry();
+        updateButtons();
+    });
+    connect(&controller_, &ScanController::motionActionFinished, this, &ScanPage::updateButtons);
     connect(calibrate_, &QPushButton::clicked, this, [this] {
         applySettings();
         controller_.calibrate();
@@ -273,6 +297,8 @@ void ScanPage::updateButtons() {
     pause_->setEnabled(s == S::Scanning);
     resume_->setEnabled(s == S::Paused || ((s == S::Stopped || s == S::Failed || s == S::Connected) && controller_.canResume()));
     stop_->setEnabled(running);
+    unlock_->setEnabled(controller_.canDriveMotion());
+    home_->setEnabled(controller_.canDriveMotion());
 }
 
 }  // namespace lithoscan::ui

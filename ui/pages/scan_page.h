@@ -1,7 +1,8 @@
 // The scan session page (issue 15, "Scan session"): the gantry's ports or the demo gantry,
 // connect, calibrate on the spheres (residuals shown), the region on a map of the board, the
 // pitch, start, pause, resume, stop, progress with the time left, and the four heads' points
-// streaming into the viewport, coloured by head. The logic is ScanController's.
+// streaming into the viewport, coloured by head; after an alarm, Unlock ($X) and Home ($H) beside
+// Resume (issue 16). The logic is ScanController's.
 #pragma once
 
 #include <array>
@@ -39,7 +40,7 @@ private:
     ScanController& controller_;
     QRadioButton *demo_, *serial_;
     QComboBox *motion_, *sensors_;
-    QPushButton *refresh_, *connect_, *calibrate_, *start_, *pause_, *resume_, *stop_;
+    QPushButton *refresh_, *connect_, *unlock_, *home_, *calibrate_, *start_, *pause_, *resume_, *stop_;
     BoardMap* map_;
     QDoubleSpinBox* pitch_;
     QProgressBar* progress_;
