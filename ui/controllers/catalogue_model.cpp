@@ -8,6 +8,7 @@
 #include <QRunnable>
 
 #include "base/error.h"
+#include "base/thread_priority.h"
 #include "controllers/mesh_arrays.h"
 #include "controllers/thumbnail.h"
 
@@ -111,6 +112,7 @@ void CatalogueModel::requestThumbnail(const cat::ArtifactRow& row) const {
     const QString cache = cacheFolder_.isEmpty() ? QString() : thumbnailPath(cacheFolder_, location_, row.id, version);
     QPointer<CatalogueModel> self(const_cast<CatalogueModel*>(this));
     pool_.start([self, cache, location = location_.toStdString(), id = row.id, version] {
+        runThisThreadInBackground();
         QImage image;
         if (!cache.isEmpty() && QFileInfo::exists(cache)) image.load(cache);
         if (image.isNull()) {

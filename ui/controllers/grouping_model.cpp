@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "base/thread_priority.h"
 #include "catalogue/catalogue_transfer.h"
 #include "processing/group_edits.h"
 
@@ -27,6 +28,8 @@ GroupingModel::GroupingModel(QObject* parent) : QAbstractTableModel(parent) {
 void GroupingModel::loadSession(const QString& sessionFolder, const proc::GroupingOptions& options) {
     session_ = sessionFolder;
     watcher_.setFuture(QtConcurrent::run([folder = sessionFolder.toStdString(), options] {
+        runThisThreadInBackground();
+        const BackgroundTbbWorkers helpers;
         Loaded r;
         try {
             auto board = std::make_shared<pipeline::SessionBoard>(pipeline::readSessionBoard(folder));

@@ -6,6 +6,7 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "base/error.h"
+#include "base/thread_priority.h"
 
 namespace lithoscan::ui {
 
@@ -89,6 +90,8 @@ void ProcessingQueue::start(pipeline::SessionProcessing job, std::shared_ptr<con
     refreshTimer_.start();
     emit logMessage(tr("Processing %1 artifacts in worker threads...").arg(rows_.size()));
     watcher_.setFuture(QtConcurrent::run([job = std::move(job), board = std::move(board), groups = std::move(groups), shared](QPromise<void>& promise) {
+        runThisThreadInBackground();  // below the UI and the GL driver (base/thread_priority.h)
+        const BackgroundTbbWorkers helpers;
         const lithoscan::Progress progress([&promise](double f, std::string_view) { promise.setProgressValue(static_cast<int>(f * 1000)); },
                                 shared->all.get_token());
         try {

@@ -10,6 +10,7 @@
 #include "acquisition/head_model.h"
 #include "acquisition/scan_session.h"
 #include "base/error.h"
+#include "base/thread_priority.h"
 #include "pipeline/calibration_job.h"
 #include "pipeline/motion_actions.h"
 #include "pipeline/simulated_gantry.h"
@@ -138,6 +139,8 @@ void ScanController::run(const QString& what, std::function<void(std::stop_token
     worker_->busy = true;
     emit logMessage(what);
     thread_ = std::jthread([this, job = std::move(job), worker = worker_](std::stop_token stop) {
+        runThisThreadInBackground();  // and the demo gantry it starts (base/thread_priority.h)
+        const BackgroundTbbWorkers helpers;
         job(stop);
         worker->busy = false;
     });

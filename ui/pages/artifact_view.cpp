@@ -4,6 +4,7 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "base/error.h"
+#include "base/thread_priority.h"
 
 namespace lithoscan::ui {
 
@@ -19,6 +20,7 @@ void ArtifactLoader::load(const QString& location, qint64 artifactId) {
     if (watcher_.isRunning()) watcher_.waitForFinished();  // one at a time; the last asked wins
     id_ = artifactId;
     watcher_.setFuture(QtConcurrent::run([loc = location.toStdString(), artifactId] {
+        runThisThreadInBackground();
         Result r;
         try {
             auto mesh = std::make_shared<const MeshArrays>(loadArtifactMesh(loc, artifactId));
