@@ -11,12 +11,15 @@
 #include <QTableView>
 #include <QVBoxLayout>
 
+#include <algorithm>
+#include <array>
 #include <set>
 
 #include "controllers/grouping_model.h"
 #include "pages/colours.h"
 #include "pages/page_layout.h"
 #include "viewport/board_overlay.h"
+#include "viewport/point_feeder.h"
 #include "viewport/point_stream.h"
 #include "viewport/vtk_viewport.h"
 
@@ -32,6 +35,7 @@ GroupingPage::GroupingPage(GroupingModel& model, QWidget* parent) : QWidget(pare
     cloud_ = std::make_unique<PointStreamActor>();
     cloud_->setDisplayBudget(3'000'000);
     view_->add(*cloud_);
+    feeder_ = new PointFeeder(*cloud_, *view_, this);
     overlay_ = std::make_unique<BoardOverlay>(*view_);
     overlay_->setBoard(1050, 550);
 
@@ -123,25 +127,32 @@ std::vector<int> GroupingPage::selectedRows() const {
 }
 
 void GroupingPage::redraw() {
-    cloud_->clear();
     const auto& board = model_.board();
-    if (board) {
+    if (!board) {
+        feeder_->stop();
+        cloud_->clear();
+    } else {
         // Points coloured by group; the others (glass, stray) dim.
         const PointCloud& pts = board->points;
         std::vector<int> groupOf(pts.size(), -1);
         for (const auto& g : model_.groups().groups)
             for (auto i : g.points) groupOf[i] = g.id;
-        std::vector<float> xyz;
-        std::vector<std::uint8_t> rgb;
-        xyz.reserve(3 * pts.size());
-        rgb.reserve(3 * pts.size());
+        std::vector<float> xyz(3 * pts.size());
+        std::vector<std::uint8_t> rgb(3 * pts.size());
+        std::array<double, 6> bounds{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
         for (std::size_t i = 0; i < pts.size(); ++i) {
             const Eigen::Vector3f p = pts.position(i);
-            xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+            for (std::size_t k = 0; k < 3; ++k) {
+                bounds[2 * k] = std::min(bounds[2 * k], double(p[static_cast<Eigen::Index>(k)]));
+                bounds[2 * k + 1] = std::max(bounds[2 * k + 1], double(p[static_cast<Eigen::Index>(k)]));
+            }
             const Rgb c = groupOf[i] < 0 ? Rgb{70, 75, 85} : groupColour(groupOf[i]);
-            rgb.insert(rgb.end(), {c.r, c.g, c.b});
+            for (std::size_t k = 0; k < 3; ++k) {
+                xyz[3 * i + k] = p[static_cast<Eigen::Index>(k)];
+                rgb[3 * i + k] = k == 0 ? c.r : k == 1 ? c.g : c.b;
+            }
         }
-        cloud_->append(xyz, rgb);
+        feeder_->feed(std::move(xyz), std::move(rgb));  // drawn over the next frames, not in one
         const auto& gr = model_.groups();
         int flagged = 0;
         for (const auto& g : gr.groups) flagged += g.flagged();
@@ -152,6 +163,7 @@ void GroupingPage::redraw() {
                               .arg(gr.glassPoints)
                               .arg(gr.strayPoints));
         view_->setStandardView(StandardView::Top);
+        if (!pts.empty()) view_->resetCamera(bounds);  // the whole board, not the first slice drawn
     }
     table_->resizeColumnsToContents();  // headers and numbers shown whole
     redrawOverlay();

@@ -17,6 +17,7 @@ namespace lithoscan::ui {
 
 class BoardOverlay;
 class GroupingModel;
+class PointFeeder;
 class PointStreamActor;
 class VtkViewport;
 
@@ -44,6 +45,7 @@ private:
     GroupingModel& model_;
     VtkViewport* view_;
     std::unique_ptr<PointStreamActor> cloud_;
+    PointFeeder* feeder_;  // draws the board a slice per frame (point_feeder.h)
     std::unique_ptr<BoardOverlay> overlay_;
     QTableView* table_;
     QPushButton *merge_, *split_, *exclude_, *number_, *confirm_;

@@ -28,6 +28,16 @@ namespace lithoscan::ui {
 
 namespace {
 
+// QProgressBar::setValue repaints at once (a synchronous repaint()) whenever the bar changes
+// visibly. In a window with a GL viewport that is a whole composed frame inside the progress
+// signal: 40-130 ms on a software renderer, measured. With updates off it only sets the value;
+// turning them on again schedules an ordinary update(), painted with the next frame.
+void setValueWithoutRepaint(QProgressBar* bar, int value) {
+    bar->setUpdatesEnabled(false);
+    bar->setValue(value);
+    bar->setUpdatesEnabled(true);
+}
+
 QString formatSeconds(double s) {
     if (s < 0) return ScanPage::tr("time left: estimating");
     const int t = static_cast<int>(std::lround(s));
@@ -210,7 +220,7 @@ ScanPage::ScanPage(ScanController& controller, QWidget* parent) : QWidget(parent
         updateButtons();
     });
     connect(&controller_, &ScanController::progressChanged, this, [this](double f, double secondsLeft, const QString& message) {
-        progress_->setValue(static_cast<int>(f * 1000));
+        setValueWithoutRepaint(progress_, static_cast<int>(f * 1000));
         timeLeft_->setText(formatSeconds(secondsLeft) + (message.isEmpty() ? QString() : QStringLiteral(" · ") + message));
     });
     connect(&controller_, &ScanController::scanStarted, this, [this] {

@@ -1,0 +1,54 @@
+// PointFeeder: a large cloud given to a PointStreamActor a slice per frame (issue 15: the UI
+// thread never stalls more than 50 ms).
+//
+// Appending a board of 1.4 M points at once made its first frame upload every chunk: 455 ms of
+// the UI thread on a software renderer, and on a GPU a visible hitch. Fed a slice per tick, each
+// frame uploads only the chunks the slice reached, and the board fills in within about a second.
+// The data is the caller's final cloud; only its drawing is spread out. A new feed (or clear())
+// replaces the one still running.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <QObject>
+#include <QTimer>
+
+namespace lithoscan::ui {
+
+class PointStreamActor;
+class VtkViewport;
+
+class PointFeeder : public QObject {
+    Q_OBJECT
+public:
+    static constexpr std::size_t kDefaultSlice = 65536;  // points a tick: half a chunk
+    static constexpr int kTickMs = 40;
+
+    PointFeeder(PointStreamActor& cloud, VtkViewport& view, QObject* parent = nullptr);
+
+    // Clears the cloud and appends xyz (3 floats a point) with rgb (3 bytes a point) over the
+    // next ticks; the first slice at once.
+    void feed(std::vector<float> xyz, std::vector<std::uint8_t> rgb);
+    // Stops feeding (the cloud keeps what it has) and drops the rest.
+    void stop();
+    bool feeding() const noexcept { return next_ < count(); }
+    void setSlice(std::size_t points) { slice_ = points > 0 ? points : 1; }
+
+signals:
+    void finished();  // every point appended
+
+private:
+    std::size_t count() const noexcept { return xyz_.size() / 3; }
+    void appendSlice();
+
+    PointStreamActor& cloud_;
+    VtkViewport& view_;
+    QTimer timer_;
+    std::vector<float> xyz_;
+    std::vector<std::uint8_t> rgb_;
+    std::size_t next_ = 0;
+    std::size_t slice_ = kDefaultSlice;
+};
+
+}  // namespace lithoscan::ui
