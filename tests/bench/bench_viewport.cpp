@@ -3,7 +3,7 @@
 // real application code. Prints figures and their ratios to the targets; never pass/fail.
 //
 //   bench_viewport [--artifacts N (24)] [--speed S (10000)] [--points P (10000000)]
-//                  [--triangles T (1000000)] [--no-session]
+//                  [--triangles T (1000000)] [--no-session] [--trace]
 //
 // 1. Session: a ui::MainWindow with the demo options (a board of N tools, the simulator at
 //    speed S, i.e. as fast as the links go) calibrates and scans by itself; the grouping is
@@ -41,6 +41,7 @@
 #include <QPushButton>
 #include <QStandardPaths>
 #include <QTemporaryDir>
+#include <QThread>
 #include <QTimer>
 
 #include "controllers/grouping_model.h"
@@ -64,6 +65,51 @@ double nowMs() {
     return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
 }
 
+// With --trace: every event the UI thread dispatches from its loop, timed, and the longest of
+// each phase named by its receiver (class, object name, parent) and event type, so that a
+// stall says where it came from. Nested dispatches count in their outermost event.
+class TracingApplication : public QApplication {
+public:
+    using QApplication::QApplication;
+    bool tracing = false;
+    std::string phase;
+    bool notify(QObject* receiver, QEvent* event) override {
+        if (!tracing || depth_ > 0 || QThread::currentThread() != thread()) return QApplication::notify(receiver, event);
+        ++depth_;
+        const double t0 = nowMs();
+        const bool r = QApplication::notify(receiver, event);
+        const double ms = nowMs() - t0;
+        --depth_;
+        if (ms > 20 && !phase.empty()) {
+            auto name = [](const QObject* o) {
+                if (!o) return std::string("-");
+                std::string n = o->metaObject()->className();
+                if (!o->objectName().isEmpty()) n.append(1, '#').append(o->objectName().toStdString());
+                return n;
+            };
+            auto& list = longest_[phase];
+            std::string what = name(receiver);
+            what.append(" in ").append(name(receiver->parent())).append(", event ").append(std::to_string(event->type()));
+            list.emplace_back(ms, std::move(what));
+            std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+            if (list.size() > 10) list.pop_back();
+        }
+        return r;
+    }
+    void print() const {
+        for (const auto& [ph, list] : longest_) {
+            std::printf("  trace %s: the longest events\n", ph.c_str());
+            for (const auto& [ms, what] : list) std::printf("    %8.1f ms  %s\n", ms, what.c_str());
+        }
+    }
+
+private:
+    int depth_ = 0;
+    std::map<std::string, std::vector<std::pair<double, std::string>>> longest_;
+};
+
+TracingApplication* tracer() { return static_cast<TracingApplication*>(QCoreApplication::instance()); }
+
 // A timer at a short interval on the UI thread that records how late it fires: the longest
 // stall of the event loop, per phase.
 class StallProbe : public QObject {
@@ -86,6 +132,7 @@ public:
     }
     void setPhase(const std::string& phase) {
         phase_ = phase;
+        tracer()->phase = phase;
         last_ = 0;
     }
     double worst(const std::string& phase) const {
@@ -109,15 +156,11 @@ private:
     std::map<std::string, Phase> phases_;
 };
 
-// Paint durations of a viewport: from its Paint event to its frameRendered.
+// Frame durations of a viewport, as VtkViewport measures them (draw and blit).
 class FrameTimes : public QObject {
 public:
     explicit FrameTimes(VtkViewport* view) {
-        view->installEventFilter(this);
-        connect(view, &VtkViewport::frameRendered, this, [this] {
-            if (start_ > 0) times_.push_back(nowMs() - start_);
-            start_ = 0;
-        });
+        connect(view, &VtkViewport::frameRendered, this, [this, view] { times_.push_back(view->lastFrameMs()); });
     }
     void reset() { times_.clear(); }
     std::size_t count() const { return times_.size(); }
@@ -129,14 +172,7 @@ public:
         return t[t.size() / 2];
     }
 
-protected:
-    bool eventFilter(QObject* o, QEvent* e) override {
-        if (e->type() == QEvent::Paint) start_ = nowMs();
-        return QObject::eventFilter(o, e);
-    }
-
 private:
-    double start_ = 0;
     std::vector<double> times_;
 };
 
@@ -370,7 +406,7 @@ int main(int argc, char** argv) {
     int artifacts = 24;
     double speed = 10000;
     std::size_t points = 10'000'000, triangles = 1'000'000;
-    bool withSession = true;
+    bool withSession = true, trace = false;
     for (int i = 1; i < argc; ++i) {
         const bool hasValue = i + 1 < argc;
         if (hasValue && !std::strcmp(argv[i], "--artifacts")) artifacts = std::atoi(argv[++i]);
@@ -378,9 +414,10 @@ int main(int argc, char** argv) {
         else if (hasValue && !std::strcmp(argv[i], "--points")) points = std::strtoull(argv[++i], nullptr, 10);
         else if (hasValue && !std::strcmp(argv[i], "--triangles")) triangles = std::strtoull(argv[++i], nullptr, 10);
         else if (!std::strcmp(argv[i], "--no-session")) withSession = false;
+        else if (!std::strcmp(argv[i], "--trace")) trace = true;
         else {
             std::fprintf(stderr, "usage: bench_viewport [--artifacts N (24)] [--speed S (10000)] [--points P (10000000)] "
-                                 "[--triangles T (1000000)] [--no-session]\n");
+                                 "[--triangles T (1000000)] [--no-session] [--trace]\n");
             return std::strcmp(argv[i], "--help") == 0 ? 0 : 2;
         }
     }
@@ -403,7 +440,8 @@ int main(int argc, char** argv) {
     qputenv("QT_QPA_PLATFORM", qgetenv("QT_QPA_PLATFORM").isEmpty() ? QByteArray("xcb") : qgetenv("QT_QPA_PLATFORM"));
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
     VtkViewport::setDefaultSurfaceFormat();
-    QApplication app(argc, argv);
+    TracingApplication app(argc, argv);
+    app.tracing = trace;
     QApplication::setOrganizationName(QStringLiteral("LithoscanBench"));
     QApplication::setApplicationName(QStringLiteral("LithoscanBenchViewport"));
     QStandardPaths::setTestModeEnabled(true);
@@ -413,5 +451,6 @@ int main(int argc, char** argv) {
     if (withSession) session(artifacts, speed, probe);
     stream(points, probe);
     mesh(triangles);
+    app.print();
     return 0;
 }

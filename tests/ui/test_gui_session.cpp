@@ -88,7 +88,8 @@ class GuiSession : public QObject {
 
     void keep(QWidget& window, const char* name) {
         QCoreApplication::processEvents();
-        window.grab().save(QDir(shots_).filePath(QLatin1String(name) + QStringLiteral(".png")));
+        // The viewports are native GL windows, which QWidget::grab() leaves empty.
+        ui::grabWithViewports(&window).save(QDir(shots_).filePath(QLatin1String(name) + QStringLiteral(".png")));
     }
 
 private slots:

@@ -9,10 +9,12 @@
 #include <vector>
 
 #include <QImage>
+#include <QSignalSpy>
 #include <QTest>
 
 #include "geometry/head.h"
 #include "viewport/mesh_actor.h"
+#include "viewport/point_feeder.h"
 #include "viewport/point_stream.h"
 #include "viewport/vtk_viewport.h"
 
@@ -153,6 +155,52 @@ private slots:
             QVERIFY2(n > pixels / 20,
                      qPrintable(QStringLiteral("head %1: %2 of %3 pixels").arg(lithoscan::headLetter(h)).arg(n).arg(pixels)));
         }
+    }
+
+    // A board fed a slice per tick: the first slice at once, every point (in its colour and
+    // order) once it has finished, and a new feed replaces one still running.
+    void feederAppendsALargeCloudOverSeveralFrames() {
+        VtkViewport view;
+        show(view);
+        PointStreamActor cloud;
+        view.add(cloud);
+        PointFeeder feeder(cloud, view);
+        feeder.setSlice(50'000);
+        QSignalSpy finished(&feeder, &PointFeeder::finished);
+        const std::size_t n = 180'000;
+        std::vector<float> xyz(3 * n);
+        std::vector<std::uint8_t> rgb(3 * n);
+        for (std::size_t i = 0; i < n; ++i) {
+            xyz[3 * i] = static_cast<float>(i % 600) * 0.1f;
+            xyz[3 * i + 1] = static_cast<float>(i / 600) * 0.1f;
+            rgb[3 * i] = i < n / 2 ? 230 : 40;  // red, then blue
+            rgb[3 * i + 2] = i < n / 2 ? 40 : 240;
+        }
+        feeder.feed(xyz, rgb);
+        QCOMPARE(cloud.size(), std::size_t{50'000});
+        QVERIFY(feeder.feeding());
+        QVERIFY(finished.wait(5000));
+        QCOMPARE(cloud.size(), n);
+        QVERIFY(!feeder.feeding());
+        view.setStandardView(StandardView::Top);
+        view.resetCamera({0.0, 60.0, 0.0, 30.0, 0.0, 1.0});
+        const QImage frame = view.grab();
+        QVERIFY(countNear(frame, Rgb{230, 0, 40}) > 100);
+        QVERIFY(countNear(frame, Rgb{40, 0, 240}) > 100);
+
+        // A new feed while one runs: the cloud holds the new points only, and stop() keeps what is there.
+        feeder.feed(xyz, rgb);
+        feeder.feed(std::vector<float>(xyz.begin(), xyz.begin() + 3 * 70'000), std::vector<std::uint8_t>(rgb.begin(), rgb.begin() + 3 * 70'000));
+        QCOMPARE(cloud.size(), std::size_t{50'000});
+        QVERIFY(finished.wait(5000));
+        QCOMPARE(cloud.size(), std::size_t{70'000});
+        feeder.feed(xyz, rgb);
+        feeder.stop();
+        QCOMPARE(cloud.size(), std::size_t{50'000});
+        QVERIFY(!feeder.feeding());
+        QTest::qWait(3 * PointFeeder::kTickMs);
+        QCOMPARE(cloud.size(), std::size_t{50'000});
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, feeder.feed(xyz, std::vector<std::uint8_t>(3)));
     }
 
     void appendingGrowsGeometrically() {

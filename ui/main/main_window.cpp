@@ -32,6 +32,7 @@
 #include "pages/inspection_page.h"
 #include "pages/processing_page.h"
 #include "pages/scan_page.h"
+#include "viewport/vtk_viewport.h"
 
 namespace lithoscan::ui {
 
@@ -163,6 +164,11 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent) : QMai
         cataloguePage_->openLocation(options_.catalogue, create);
     }
     showPage(ScanStep);
+    // Every page's viewport makes its GL context and VTK's resources now, while the gantry
+    // connects, not when its page is first shown (100-250 ms each on a software renderer).
+    QTimer::singleShot(0, this, [this] {
+        for (VtkViewport* view : findChildren<VtkViewport*>()) view->prepare();
+    });
     log(tr("Lithoscan is ready. Work folder: %1").arg(options_.workFolder));
     if (options_.demo) {
         log(tr("Demo: the built-in gantry simulator connects, calibrates on its spheres and scans a board of %1 synthetic tools.")

@@ -1,15 +1,18 @@
-# lithoscan_ui_viewport: the 3D viewport of the desktop application, our own QOpenGLWidget that
-# hosts a vtkGenericOpenGLRenderWindow (DESIGN.md section 4). VTK's Qt module (GUISupportQt) is
-# built for Qt 5 in Debian 12 and must never be linked: Qt 5 and Qt 6 cannot share a process.
+# lithoscan_ui_viewport: the 3D viewport of the desktop application, our own widget that hosts a
+# vtkGenericOpenGLRenderWindow in a native GL window (DESIGN.md section 4; viewport_surface.h).
+# VTK's Qt module (GUISupportQt) is built for Qt 5 in Debian 12 and must never be linked: Qt 5
+# and Qt 6 cannot share a process.
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
              InteractionStyle RenderingFreeType RenderingAnnotation)
 
 add_library(lithoscan_ui_viewport
   vtk_viewport.cpp
+  viewport_surface.cpp
   viewport_events.cpp
   interaction_styles.cpp
   point_stream.cpp
+  point_feeder.cpp
   mesh_actor.cpp
   board_overlay.cpp)
 set_target_properties(lithoscan_ui_viewport PROPERTIES AUTOMOC ON)

@@ -86,24 +86,24 @@ void VtkViewport::keyPressEvent(QKeyEvent* event) {
     const char key = setKey(*d_, event);
     d_->interactor->KeyPressEvent();
     if (key != 0) d_->interactor->CharEvent();
-    QOpenGLWidget::keyPressEvent(event);  // unhandled here: let the window's shortcuts see it
+    QWidget::keyPressEvent(event);  // unhandled here: let the window's shortcuts see it
 }
 
 void VtkViewport::keyReleaseEvent(QKeyEvent* event) {
     setKey(*d_, event);
     d_->interactor->KeyReleaseEvent();
-    QOpenGLWidget::keyReleaseEvent(event);
+    QWidget::keyReleaseEvent(event);
 }
 
 void VtkViewport::enterEvent(QEnterEvent* event) {
     setPosition(*d_, event->position(), event->modifiers());
     d_->interactor->EnterEvent();
-    QOpenGLWidget::enterEvent(event);
+    QWidget::enterEvent(event);
 }
 
 void VtkViewport::leaveEvent(QEvent* event) {
     d_->interactor->LeaveEvent();
-    QOpenGLWidget::leaveEvent(event);
+    QWidget::leaveEvent(event);
 }
 
 }  // namespace lithoscan::ui

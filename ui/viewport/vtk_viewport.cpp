@@ -7,8 +7,12 @@
 #include <limits>
 #include <numbers>
 
+#include <cstring>
+
 #include <QOpenGLContext>
+#include <QPainter>
 #include <QSurfaceFormat>
+#include <QVBoxLayout>
 
 #include <vtkAssembly.h>
 #include <vtkCallbackCommand.h>
@@ -25,18 +29,18 @@
 #include <vtkProp.h>
 #include <vtkProp3DCollection.h>
 #include <vtkTypeInt32Array.h>
+#include <vtkUnsignedCharArray.h>
 
 #include "viewport/mesh_actor.h"
 #include "viewport/point_stream.h"
 #include "viewport/viewport_impl.h"
+#include "viewport/viewport_surface.h"
 
 namespace lithoscan::ui {
 namespace {
 
 // VTK asks, through events on the render window, for the context to be made current and
-// whether it is. Answer with the widget's QOpenGLContext and the surface Qt made it current
-// on; QOpenGLWidget::makeCurrent() would also rebind Qt's framebuffer behind VTK's state
-// cache (DESIGN.md section 4).
+// whether it is. Answer with the viewport's QOpenGLContext on its window (DESIGN.md section 4).
 void onMakeCurrent(vtkObject*, unsigned long, void* clientData, void*) {
     auto* d = static_cast<VtkViewport::Impl*>(clientData);
     if (d->context == nullptr || d->surface == nullptr) return;
@@ -140,14 +144,22 @@ void VtkViewport::setDefaultSurfaceFormat() {
     QSurfaceFormat::setDefaultFormat(format);
 }
 
-VtkViewport::VtkViewport(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_unique<Impl>()) {
+VtkViewport::VtkViewport(QWidget* parent) : QWidget(parent), d_(std::make_unique<Impl>()) {
     setFocusPolicy(Qt::StrongFocus);
     setMouseTracking(true);
     setMinimumSize(64, 64);
+    // The native GL window fills the widget (viewport_surface.h); the widget keeps the focus.
+    surface_ = new ViewportSurface(*this);
+    QWidget* container = QWidget::createWindowContainer(surface_, this);
+    container->setFocusPolicy(Qt::NoFocus);
+    container->setMouseTracking(true);
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->addWidget(container);
 
     auto* window = d_->window.Get();
-    window->SetReadyForRendering(false);  // until initializeGL gives it a context
-    window->SetFrameBlitModeToNoBlit();   // paintGL blits into the widget's framebuffer
+    window->SetReadyForRendering(false);  // until ensureContext gives it a context
+    window->SetFrameBlitModeToNoBlit();   // paintFrame blits into the window's framebuffer
     window->SetMultiSamples(0);
     window->SetIsDirect(true);
     window->SetSupportsOpenGL(true);
@@ -165,20 +177,19 @@ VtkViewport::VtkViewport(QWidget* parent) : QOpenGLWidget(parent), d_(std::make_
     d_->interactor->Initialize();
 
     d_->renderTimer.setSingleShot(true);
-    connect(&d_->renderTimer, &QTimer::timeout, this, [this] { update(); });
+    connect(&d_->renderTimer, &QTimer::timeout, this, [this] { scheduleFrame(); });
 
     d_->pointPicker->SetTolerance(0.005);  // of the window's diagonal
     d_->pointPicker->PickFromListOn();
 }
 
 VtkViewport::~VtkViewport() {
-    // Release VTK's GL objects while the context is still there (QOpenGLWidget's destructor
-    // destroys it after this one, when d_ is gone: no more calls from its signal).
+    // Release VTK's GL objects while the context is still there.
     if (d_->context != nullptr) {
-        disconnect(d_->context, nullptr, this, nullptr);
-        makeCurrent();
+        d_->context->makeCurrent(surface_);
         d_->window->Finalize();
-        doneCurrent();
+        d_->context->doneCurrent();
+        delete d_->context;
         d_->context = nullptr;
         d_->surface = nullptr;
     }
@@ -188,48 +199,43 @@ VtkViewport::~VtkViewport() {
     d_->interactor->SetRenderWindow(nullptr);
 }
 
-void VtkViewport::initializeGL() {
-    // A new context (the first, or a new one after the widget moved to another window).
-    d_->context = context();
-    d_->surface = context()->surface();
-    connect(
-        context(), &QOpenGLContext::aboutToBeDestroyed, this,
-        [this] {
-            if (d_->context == nullptr) return;
-            makeCurrent();
-            d_->window->ReleaseGraphicsResources(d_->window);
-            doneCurrent();
-            d_->context = nullptr;
-            d_->surface = nullptr;
-            d_->window->SetReadyForRendering(false);
-        },
-        Qt::DirectConnection);
-
+QOpenGLContext* VtkViewport::ensureContext() {
+    if (d_->context != nullptr) return d_->context;
+    if (surface_->handle() == nullptr) surface_->create();
+    auto context = std::make_unique<QOpenGLContext>();
+    context->setFormat(surface_->requestedFormat());
+    if (!context->create() || !context->makeCurrent(surface_)) return nullptr;
+    d_->context = context.release();
+    d_->surface = surface_;
     auto* window = d_->window.Get();
     window->SetReadyForRendering(true);
     window->SetOwnContext(0);
     window->OpenGLInitContext();
+    syncSize();
+    return d_->context;
 }
 
-void VtkViewport::resizeGL(int, int) {
-    d_->dpr = devicePixelRatioF();
-    const int w = std::max(1, static_cast<int>(std::lround(width() * d_->dpr)));
-    const int h = std::max(1, static_cast<int>(std::lround(height() * d_->dpr)));
+void VtkViewport::syncSize() {
+    d_->dpr = surface_->devicePixelRatio();
+    const int w = std::max(1, static_cast<int>(std::lround(surface_->width() * d_->dpr)));
+    const int h = std::max(1, static_cast<int>(std::lround(surface_->height() * d_->dpr)));
+    const int* size = d_->window->GetSize();
+    if (size[0] == w && size[1] == h) return;
     d_->window->SetSize(w, h);
     d_->interactor->SetSize(w, h);
     d_->interactor->InvokeEvent(vtkCommand::ConfigureEvent, nullptr);
 }
 
-void VtkViewport::paintGL() {
-    if (d_->context == nullptr) return;
+void VtkViewport::paintFrame(unsigned framebuffer) {
     d_->sinceFrame.start();
     d_->renderTimer.stop();  // this frame shows whatever a deferred render was for
+    syncSize();
     auto* window = d_->window.Get();
     const int* size = window->GetSize();
     auto* state = window->GetState();
-    state->Reset();  // Qt changed GL behind VTK's cache: read it again
+    state->Reset();  // Qt may have changed GL behind VTK's cache: read it again
     state->Push();
-    state->vtkglDepthFunc(GL_LEQUAL);  // Qt leaves GL_LESS, VTK expects GL_LEQUAL
+    state->vtkglDepthFunc(GL_LEQUAL);  // VTK expects GL_LEQUAL
     if (d_->adaptiveBudget && d_->lastPaintMs > 0 && d_->pointsDrawn > 0) {
         // The last frame drew its whole budget in lastPaintMs: scale towards the target frame.
         // A dead band keeps the drawn set (and the chunks' index buffers) still while frames
@@ -242,8 +248,8 @@ void VtkViewport::paintGL() {
     }
     d_->pointsDrawn = applyPointBudget(d_->clouds, d_->pointBudget);
     window->Render();
-    state->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
-    state->vtkglDrawBuffer(GL_COLOR_ATTACHMENT0);
+    state->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
+    state->vtkglDrawBuffer(framebuffer == 0 ? GL_BACK : GL_COLOR_ATTACHMENT0);
     window->BlitDisplayFramebuffer(0, 0, 0, size[0], size[1], 0, 0, size[0], size[1], GL_COLOR_BUFFER_BIT, GL_NEAREST);
     // An opaque frame: Mesa would otherwise blend it with what is behind the window.
     state->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
@@ -252,6 +258,13 @@ void VtkViewport::paintGL() {
     state->Pop();
     d_->lastPaintMs = static_cast<double>(d_->sinceFrame.nsecsElapsed()) / 1e6;
     emit frameRendered();
+}
+
+void VtkViewport::scheduleFrame() { surface_->requestUpdate(); }
+
+bool VtkViewport::event(QEvent* event) {
+    if (event->type() == QEvent::CursorChange) surface_->setCursor(cursor());
+    return QWidget::event(event);
 }
 
 void VtkViewport::add(PointStreamActor& cloud) {
@@ -309,6 +322,7 @@ void VtkViewport::setAdaptivePointBudget(bool adaptive) {
 bool VtkViewport::adaptivePointBudget() const noexcept { return d_->adaptiveBudget; }
 std::size_t VtkViewport::pointBudget() const noexcept { return d_->pointBudget; }
 std::size_t VtkViewport::pointsDrawnLastFrame() const noexcept { return d_->pointsDrawn; }
+double VtkViewport::lastFrameMs() const noexcept { return d_->lastPaintMs; }
 
 void VtkViewport::setInteractionMode(InteractionMode mode) {
     d_->mode = mode;
@@ -477,7 +491,45 @@ std::optional<PickHit> VtkViewport::pickFace(QPoint pixel) const {
     return best;
 }
 
-QImage VtkViewport::grab() { return grabFramebuffer(); }
+void VtkViewport::prepare() {
+    if (ensureContext() == nullptr || !d_->context->makeCurrent(surface_)) return;
+    syncSize();
+    d_->window->GetState()->Reset();
+    d_->window->Render();
+}
+
+QImage VtkViewport::grab() {
+    // Rendered into VTK's own framebuffer and read back from there: it holds the frame whether
+    // or not the window is on screen.
+    if (ensureContext() == nullptr || !d_->context->makeCurrent(surface_)) return {};
+    syncSize();
+    auto* window = d_->window.Get();
+    d_->pointsDrawn = applyPointBudget(d_->clouds, d_->pointBudget);
+    window->GetState()->Reset();
+    window->Render();
+    const int* size = window->GetSize();
+    vtkNew<vtkUnsignedCharArray> pixels;
+    if (!window->GetRGBACharPixelData(0, 0, size[0] - 1, size[1] - 1, 1, pixels)) return {};
+    QImage image(size[0], size[1], QImage::Format_RGBA8888);
+    const auto* src = pixels->GetPointer(0);
+    const auto rowBytes = static_cast<std::size_t>(4 * size[0]);
+    for (int y = 0; y < size[1]; ++y)  // VTK's rows run bottom up
+        std::memcpy(image.scanLine(size[1] - 1 - y), src + static_cast<std::size_t>(y) * rowBytes, rowBytes);
+    image.setDevicePixelRatio(d_->dpr);
+    surface_->requestUpdate();  // the window shows this frame too
+    return image.convertToFormat(QImage::Format_RGB32);
+}
+
+QImage grabWithViewports(QWidget* window) {
+    QImage image = window->grab().toImage();
+    QPainter painter(&image);
+    for (VtkViewport* view : window->findChildren<VtkViewport*>()) {
+        if (!view->isVisible() || view->visibleRegion().isEmpty()) continue;
+        const QImage frame = view->grab();
+        if (!frame.isNull()) painter.drawImage(QRect(view->mapTo(window, QPoint(0, 0)), view->size()), frame);
+    }
+    return image;
+}
 
 void VtkViewport::render() {
     // Many calls (a block of points per head, a camera change) make one frame, and a frame
@@ -487,7 +539,7 @@ void VtkViewport::render() {
     const double interval = std::clamp(2.0 * d_->lastPaintMs, 16.0, 250.0);
     const double since = d_->sinceFrame.isValid() ? static_cast<double>(d_->sinceFrame.elapsed()) : interval;
     if (since >= interval) {
-        update();
+        scheduleFrame();
         return;
     }
     d_->renderTimer.start(static_cast<int>(std::ceil(interval - since)));

@@ -1,13 +1,14 @@
-// VtkViewport: the desktop application's 3D view, a QOpenGLWidget that hosts a
-// vtkGenericOpenGLRenderWindow with one vtkRenderer.
+// VtkViewport: the desktop application's 3D view, a widget that hosts a
+// vtkGenericOpenGLRenderWindow with one vtkRenderer in a native OpenGL window of its own
+// (viewport_surface.h says why not a QOpenGLWidget: it made every repaint of the main window
+// a composed GL frame).
 //
 // VTK's own Qt widget (GUISupportQt) is built for Qt 5 in Debian 12 and Qt 5 and Qt 6 cannot
 // share a process, so this widget follows the recipe of DESIGN.md section 4, verified under
 // Xvfb with Mesa llvmpipe: call setDefaultSurfaceFormat() before the QApplication exists
 // (OpenGL 3.2 core, depth 24, no multisampling); VTK's make-current requests are answered
-// with QOpenGLContext::makeCurrent on the widget's surface (never QOpenGLWidget::makeCurrent,
-// which rebinds Qt's framebuffer behind VTK's state cache and leaves every frame blank); each
-// paint renders VTK's own framebuffer and blits it into the widget's.
+// with QOpenGLContext::makeCurrent on the viewport's window, whose context this class owns;
+// each paint renders VTK's own framebuffer and blits it into the window's.
 //
 // Mouse, wheel and key events go to a vtkGenericRenderWindowInteractor with a trackball style,
 // or a top-down style (2D pan and zoom, the camera looking down -z) for the board. Renders are
@@ -26,8 +27,10 @@
 
 #include <QColor>
 #include <QImage>
-#include <QOpenGLWidget>
 #include <QPoint>
+#include <QWidget>
+
+class QOpenGLContext;
 
 class vtkProp;
 class vtkRenderer;
@@ -51,7 +54,9 @@ struct PickHit {
     std::array<double, 3> position{};
 };
 
-class VtkViewport : public QOpenGLWidget {
+class ViewportSurface;
+
+class VtkViewport : public QWidget {
     Q_OBJECT
 
 public:
@@ -80,12 +85,13 @@ public:
     // GPU soon draws every point. setPointBudget fixes it instead; setAdaptivePointBudget(true)
     // lets it adapt again from there.
     static constexpr std::size_t kDefaultPointBudget = 100'000;
-    static constexpr double kTargetFrameMs = 30.0;
+    static constexpr double kTargetFrameMs = 20.0;
     void setPointBudget(std::size_t points);
     void setAdaptivePointBudget(bool adaptive);
     bool adaptivePointBudget() const noexcept;
     std::size_t pointBudget() const noexcept;  // the budget of the last frame drawn
     std::size_t pointsDrawnLastFrame() const noexcept;
+    double lastFrameMs() const noexcept;  // what the last frame took VTK to draw and blit
 
     void setInteractionMode(InteractionMode mode);  // TopDown also turns the camera to Top
     InteractionMode interactionMode() const noexcept;
@@ -121,8 +127,12 @@ public:
     void addProp(vtkProp* prop);
     void removeProp(vtkProp* prop);
 
-    // Renders now and returns the frame (QOpenGLWidget::grabFramebuffer). Hides QWidget::grab,
-    // which returns a QPixmap of the widget.
+    // Makes the OpenGL context and VTK's resources now, with a first frame into VTK's
+    // framebuffer, rather than at the first show (100-250 ms on a software renderer).
+    void prepare();
+
+    // Renders now and returns the frame (read back from VTK's framebuffer); a null image when
+    // no OpenGL context can be made. Hides QWidget::grab, which cannot see the native window.
     QImage grab();
 
     // Schedules a repaint (new data, a camera change made through renderer()); calls within a
@@ -139,9 +149,7 @@ signals:
     void frameRendered();
 
 protected:
-    void initializeGL() override;
-    void resizeGL(int w, int h) override;
-    void paintGL() override;
+    bool event(QEvent* event) override;  // a cursor set on the widget goes to its window
 
     void mousePressEvent(QMouseEvent* event) override;
     void mouseReleaseEvent(QMouseEvent* event) override;
@@ -154,7 +162,20 @@ protected:
     void leaveEvent(QEvent* event) override;
 
 private:
+    friend class ViewportSurface;
+    // The window's context, made (and VTK initialised in it) on first use; null when OpenGL
+    // fails. A frame: VTK renders and its picture goes into `framebuffer` of the window.
+    QOpenGLContext* ensureContext();
+    void paintFrame(unsigned framebuffer);
+    void syncSize();  // VTK's size from the window's, in device pixels
+    void scheduleFrame();
+
     std::unique_ptr<Impl> d_;
+    ViewportSurface* surface_;  // owned by its container widget
 };
+
+// A picture of a top-level widget as the user sees it: QWidget::grab() with the frame of
+// every visible VtkViewport in it painted where it is (grab() alone leaves their areas empty).
+QImage grabWithViewports(QWidget* window);
 
 }  // namespace lithoscan::ui
