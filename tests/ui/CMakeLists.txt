@@ -5,7 +5,8 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
 
 add_executable(test_ui_viewport test_viewport.cpp)
 set_target_properties(test_ui_viewport PROPERTIES AUTOMOC ON)
-target_link_libraries(test_ui_viewport PRIVATE lithoscan_ui_viewport Qt6::Test)
+find_package(VTK REQUIRED COMPONENTS RenderingCore)  # the overlay test looks at the renderer's props
+target_link_libraries(test_ui_viewport PRIVATE lithoscan_ui_viewport Qt6::Test VTK::RenderingCore)
 # The streamed-cloud test leaves its frame here, to be looked at.
 target_compile_definitions(test_ui_viewport PRIVATE
   LITHOSCAN_VIEWPORT_SCREENSHOT="${CMAKE_BINARY_DIR}/viewport-test.png")

@@ -10,9 +10,14 @@
 
 #include <QImage>
 #include <QSignalSpy>
+
+#include <vtkBillboardTextActor3D.h>
+#include <vtkPropCollection.h>
+#include <vtkRenderer.h>
 #include <QTest>
 
 #include "geometry/head.h"
+#include "viewport/board_overlay.h"
 #include "viewport/mesh_actor.h"
 #include "viewport/point_feeder.h"
 #include "viewport/point_stream.h"
@@ -201,6 +206,41 @@ private slots:
         QTest::qWait(3 * PointFeeder::kTickMs);
         QCOMPARE(cloud.size(), std::size_t{50'000});
         QVERIFY_THROWS_EXCEPTION(std::invalid_argument, feeder.feed(xyz, std::vector<std::uint8_t>(3)));
+    }
+
+    // The board overlay's numbers: one label actor a box, in its colour; a lasso stroke or a new
+    // selection (a rebuild each) keeps the same actors, so their text is not rendered again.
+    void overlayKeepsItsLabelsAcrossRebuilds() {
+        VtkViewport view;
+        show(view);
+        BoardOverlay overlay(view);
+        overlay.setBoard(100, 50);
+        auto labels = [&] {
+            std::vector<vtkBillboardTextActor3D*> out;
+            vtkPropCollection* props = view.renderer()->GetViewProps();
+            props->InitTraversal();
+            while (vtkProp* p = props->GetNextProp())
+                if (auto* t = vtkBillboardTextActor3D::SafeDownCast(p)) out.push_back(t);
+            return out;
+        };
+        std::vector<OverlayBox> boxes;
+        for (int i = 0; i < 3; ++i) boxes.push_back({10.0 + 30 * i, 10, 30.0 + 30 * i, 30, std::to_string(i + 1), Rgb{150, 200, 255}});
+        overlay.setBoxes(boxes);
+        const auto first = labels();
+        QCOMPARE(first.size(), std::size_t{3});
+        QCOMPARE(std::string(first[1]->GetInput()), std::string("2"));
+        overlay.setLasso({{5, 5}, {40, 5}, {40, 40}});
+        boxes[1].colour = Rgb{255, 255, 255};  // selected
+        overlay.setBoxes(boxes);
+        QVERIFY(labels() == first);
+        view.setStandardView(StandardView::Top);
+        view.resetCamera({0.0, 100.0, 0.0, 50.0, 0.0, 1.0});
+        QVERIFY(countNear(view.grab(), Rgb{255, 230, 0}, 20) > 20);  // the lasso's line
+        boxes.pop_back();
+        overlay.setBoxes(boxes);
+        QCOMPARE(labels().size(), std::size_t{2});
+        overlay.setBoxes({});
+        QVERIFY(labels().empty());
     }
 
     void appendingGrowsGeometrically() {

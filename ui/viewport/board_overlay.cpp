@@ -87,19 +87,28 @@ void BoardOverlay::rebuild() {
     d_->lines->GetCellData()->SetScalars(colours);
     d_->lines->Modified();
 
-    for (auto& t : d_->texts) d_->view.removeProp(t);
-    d_->texts.clear();
+    // The labels' actors are kept from one rebuild to the next: an actor renders its text into a
+    // texture again only when its text or colour changes, so a selection or a lasso stroke
+    // (a rebuild per mouse move) costs no text rendering.
+    std::size_t used = 0;
     for (const OverlayBox& b : d_->boxes) {
         if (b.text.empty()) continue;
-        auto t = vtkSmartPointer<vtkBillboardTextActor3D>::New();
+        if (used == d_->texts.size()) {
+            auto t = vtkSmartPointer<vtkBillboardTextActor3D>::New();
+            t->GetTextProperty()->SetFontSize(16);
+            t->GetTextProperty()->SetBold(true);
+            t->SetPickable(false);
+            d_->texts.push_back(t);
+            d_->view.addProp(t);
+        }
+        vtkBillboardTextActor3D* t = d_->texts[used++];
         t->SetInput(b.text.c_str());
         t->SetPosition(b.x0, b.y1 + 2.0, kLift);
-        t->GetTextProperty()->SetFontSize(16);
-        t->GetTextProperty()->SetBold(true);
         t->GetTextProperty()->SetColor(b.colour.r / 255.0, b.colour.g / 255.0, b.colour.b / 255.0);
-        t->SetPickable(false);
-        d_->texts.push_back(t);
-        d_->view.addProp(t);
+    }
+    while (d_->texts.size() > used) {
+        d_->view.removeProp(d_->texts.back());
+        d_->texts.pop_back();
     }
     d_->view.render();
 }

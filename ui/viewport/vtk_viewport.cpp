@@ -15,6 +15,7 @@
 #include <QVBoxLayout>
 
 #include <vtkAssembly.h>
+#include <vtkBillboardTextActor3D.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
@@ -494,8 +495,27 @@ std::optional<PickHit> VtkViewport::pickFace(QPoint pixel) const {
 void VtkViewport::prepare() {
     if (ensureContext() == nullptr || !d_->context->makeCurrent(surface_)) return;
     syncSize();
+    // One frame with a point of a cloud, a face of a mesh and a text label, each as the real
+    // ones are drawn: VTK builds their shader programs (and loads the font) and Mesa compiles
+    // them now, not in the first frame a page shows.
+    PointStreamActor cloud;
+    const std::array<float, 3> point{0, 0, 0};
+    cloud.append(point, Rgb{128, 128, 128});
+    MeshActor mesh;
+    const std::array<float, 9> corners{0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const std::array<std::uint32_t, 3> face{0, 1, 2};
+    const std::array<std::int32_t, 1> label{0};
+    mesh.setMesh(corners, face, label);
+    vtkNew<vtkBillboardTextActor3D> text;  // the board overlay's numbers
+    text->SetInput("0");
+    d_->renderer->AddViewProp(cloud.prop());
+    d_->renderer->AddActor(mesh.actor());
+    d_->renderer->AddViewProp(text);
     d_->window->GetState()->Reset();
     d_->window->Render();
+    d_->renderer->RemoveViewProp(cloud.prop());
+    d_->renderer->RemoveActor(mesh.actor());
+    d_->renderer->RemoveViewProp(text);
 }
 
 QImage VtkViewport::grab() {
