@@ -232,6 +232,7 @@ void session(int artifacts, double speed, StallProbe& probe) {
         return;
     }
     const std::size_t scanFrames = frames.count();
+    const std::size_t scanBudget = view->pointBudget(), scanDrawn = view->pointsDrawnLastFrame();
     const double scanFrameWorst = frames.worst(), scanFrameMedian = frames.median();
     const double seconds = (scanEnd - scanStart) / 1000;
     if (!waitFor([&] { return w.currentPage() == MainWindow::GroupingStep && w.grouping().rowCount() > 0; }, 1800e3)) {
@@ -248,8 +249,9 @@ void session(int artifacts, double speed, StallProbe& probe) {
     const double procSeconds = (nowMs() - procStart) / 1000;
     probe.setPhase("");
 
-    std::printf("  scan: %zu points in %.1f s (%zu frames of the scan viewport, median %.1f ms, longest %.1f ms)\n",
-                scan.pointsTaken(), seconds, scanFrames, scanFrameMedian, scanFrameWorst);
+    std::printf("  scan: %zu points in %.1f s (%zu frames of the scan viewport, median %.1f ms, longest %.1f ms; "
+                "point budget at the end %zu, %zu drawn)\n",
+                scan.pointsTaken(), seconds, scanFrames, scanFrameMedian, scanFrameWorst, scanBudget, scanDrawn);
     row("points per second into the viewport (scan)", static_cast<double>(scan.pointsTaken()) / seconds, "pts/s", kPointsTarget, true);
     row("longest UI stall while scanning", probe.worst("scan"), "ms", kStallTargetMs, false);
     std::printf("  %-52s %12d\n", "  timer ticks later than 50 ms while scanning", probe.over("scan"));

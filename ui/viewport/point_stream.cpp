@@ -17,6 +17,8 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkOpenGLPolyDataMapper.h>
+#include <vtkOpenGLVertexBufferObject.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkTypeInt32Array.h>
@@ -40,6 +42,8 @@ Rgb headColour(Head head) noexcept {
 namespace {
 
 constexpr std::size_t kChunkPoints = PointStreamActor::kChunkPoints;
+constexpr std::size_t kColourBytes = 4;  // RGBA
+constexpr vtkIdType kColourComponents = 4;
 
 // Sets an array's length within its capacity (SetNumberOfValues(0) would free it).
 template <class Array>
@@ -73,7 +77,9 @@ struct Chunk {
     Chunk(std::size_t firstId, std::size_t reserve, float pointSize) : base(firstId) {
         points->SetDataTypeToFloat();
         positions = vtkFloatArray::SafeDownCast(points->GetData());
-        colours->SetNumberOfComponents(3);
+        // RGBA, opaque: VTK uploads 4-byte colours as they are, where 3-byte ones went through
+        // vtkScalarsToColors::ConvertToRGBA into a fresh array at every upload of the chunk.
+        colours->SetNumberOfComponents(static_cast<int>(kColourComponents));
         colours->SetName("colour");
         if (reserve > 0) {
             // Allocated whole: a fresh array grows to exactly the request; Reset keeps it.
@@ -95,6 +101,10 @@ struct Chunk {
         poly->GetPointData()->SetScalars(colours);
         poly->SetVerts(verts);
         mapper->SetInputData(poly);
+        // Board millimetres fit a float's precision as they are: without VTK's automatic
+        // shift and scale the positions go to OpenGL as one copy, not a conversion per value.
+        if (auto* gl = vtkOpenGLPolyDataMapper::SafeDownCast(mapper))
+            gl->SetVBOShiftScaleMethod(vtkOpenGLVertexBufferObject::DISABLE_SHIFT_SCALE);
         mapper->SetScalarModeToUsePointData();
         mapper->SetColorModeToDirectScalars();
         mapper->ScalarVisibilityOn();
@@ -187,14 +197,14 @@ struct Chunk {
         std::minstd_rand rng(static_cast<std::minstd_rand::result_type>(base / kChunkPoints + 1));
         std::shuffle(perm.begin(), perm.end(), rng);
         std::vector<float> xyz(positions->GetPointer(0), positions->GetPointer(0) + 3 * count);
-        std::vector<std::uint8_t> rgb(colours->GetPointer(0), colours->GetPointer(0) + 3 * count);
+        std::vector<std::uint8_t> rgb(colours->GetPointer(0), colours->GetPointer(0) + kColourBytes * count);
         float* dstXyz = positions->GetPointer(0);
         std::uint8_t* dstRgb = colours->GetPointer(0);
         order->SetNumberOfValues(static_cast<vtkIdType>(count));
         for (std::size_t i = 0; i < count; ++i) {
             const auto from = static_cast<std::size_t>(perm[i]);
             std::memcpy(dstXyz + 3 * i, &xyz[3 * from], 3 * sizeof(float));
-            std::memcpy(dstRgb + 3 * i, &rgb[3 * from], 3);
+            std::memcpy(dstRgb + kColourBytes * i, &rgb[kColourBytes * from], kColourBytes);
             order->SetValue(static_cast<vtkIdType>(i), perm[i]);
         }
         shuffled = true;
@@ -245,7 +255,7 @@ struct PointStreamActor::Impl {
             const vtkIdType before = chunk.positions->GetSize();
             float* xyz = chunk.positions->WritePointer(3 * at, 3 * static_cast<vtkIdType>(n));  // VTK 9.1: capacity + request
             if (chunk.positions->GetSize() != before && chunk.count > 0) ++reallocations;
-            std::uint8_t* rgb = chunk.colours->WritePointer(3 * at, 3 * static_cast<vtkIdType>(n));
+            std::uint8_t* rgb = chunk.colours->WritePointer(kColourComponents * at, kColourComponents * static_cast<vtkIdType>(n));
             if (xyz == nullptr || rgb == nullptr) throw std::bad_alloc();
             write(xyz, rgb, done, n);
             const std::size_t drawnBefore = chunk.drawn;
@@ -309,7 +319,10 @@ void PointStreamActor::append(std::span<const float> xyz, std::span<const std::u
         throw std::invalid_argument("PointStreamActor::append: xyz and rgb must hold 3 values per point");
     d_->append(xyz.size() / 3, [&](float* dstXyz, std::uint8_t* dstRgb, std::size_t first, std::size_t n) {
         std::memcpy(dstXyz, xyz.data() + 3 * first, 3 * n * sizeof(float));
-        std::memcpy(dstRgb, rgb.data() + 3 * first, 3 * n);
+        for (std::size_t i = 0; i < n; ++i) {
+            std::memcpy(dstRgb + kColourBytes * i, rgb.data() + 3 * (first + i), 3);
+            dstRgb[kColourBytes * i + 3] = 255;
+        }
     });
 }
 
@@ -318,9 +331,10 @@ void PointStreamActor::append(std::span<const float> xyz, Rgb colour) {
     d_->append(xyz.size() / 3, [&](float* dstXyz, std::uint8_t* dstRgb, std::size_t first, std::size_t n) {
         std::memcpy(dstXyz, xyz.data() + 3 * first, 3 * n * sizeof(float));
         for (std::size_t i = 0; i < n; ++i) {
-            dstRgb[3 * i] = colour.r;
-            dstRgb[3 * i + 1] = colour.g;
-            dstRgb[3 * i + 2] = colour.b;
+            dstRgb[kColourBytes * i] = colour.r;
+            dstRgb[kColourBytes * i + 1] = colour.g;
+            dstRgb[kColourBytes * i + 2] = colour.b;
+            dstRgb[kColourBytes * i + 3] = 255;
         }
     });
 }

@@ -80,11 +80,11 @@ public:
     // chunk of each cloud draws the same fraction of its drawn set, a uniform sample (see
     // PointStreamActor). A paint runs on the UI thread, so what it draws bounds the UI's stalls.
     // By default the budget adapts to the machine: before each frame it is scaled by the last
-    // frame's time against kTargetFrameMs (at most halved or doubled a frame), so that Mesa
-    // llvmpipe on two cores (about 2-4 M points a second) draws some 100k points a frame and a
-    // GPU soon draws every point. setPointBudget fixes it instead; setAdaptivePointBudget(true)
-    // lets it adapt again from there.
-    static constexpr std::size_t kDefaultPointBudget = 100'000;
+    // frame's time against kTargetFrameMs (at most halved or doubled a frame), starting from
+    // 50k, so that a frame that also uploads a scan's new points stays short on Mesa llvmpipe
+    // and a GPU soon draws every point. setPointBudget fixes it instead;
+    // setAdaptivePointBudget(true) lets it adapt again from there.
+    static constexpr std::size_t kDefaultPointBudget = 50'000;
     static constexpr double kTargetFrameMs = 20.0;
     void setPointBudget(std::size_t points);
     void setAdaptivePointBudget(bool adaptive);
