@@ -14,6 +14,7 @@ packages=(
   # desktop application
   qt6-base-dev qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools libqt6opengl6-dev
   libqt6sql6-sqlite libqt6sql6-psql libvtk9-dev libgl1-mesa-dri
+  libxcb1-dev  # the viewport's native window (ui/viewport/viewport_surface.cpp)
   # the catalogue: glTF writing; a PostgreSQL server that the tests start and stop themselves
   libtinygltf-dev postgresql-15
   # libpq for the blobs in binary (core/catalogue/pg_binary.h)

@@ -6,7 +6,9 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
 add_executable(test_ui_viewport test_viewport.cpp)
 set_target_properties(test_ui_viewport PROPERTIES AUTOMOC ON)
 find_package(VTK REQUIRED COMPONENTS RenderingCore)  # the overlay test looks at the renderer's props
-target_link_libraries(test_ui_viewport PRIVATE lithoscan_ui_viewport Qt6::Test VTK::RenderingCore)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XCB REQUIRED IMPORTED_TARGET xcb)  # the keyboard test reads the GL window's event mask
+target_link_libraries(test_ui_viewport PRIVATE lithoscan_ui_viewport Qt6::Test VTK::RenderingCore PkgConfig::XCB)
 # The streamed-cloud test leaves its frame here, to be looked at.
 target_compile_definitions(test_ui_viewport PRIVATE
   LITHOSCAN_VIEWPORT_SCREENSHOT="${CMAKE_BINARY_DIR}/viewport-test.png")

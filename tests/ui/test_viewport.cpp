@@ -8,12 +8,21 @@
 #include <random>
 #include <vector>
 
+#include <QAction>
+#include <QApplication>
+#include <QGuiApplication>
 #include <QImage>
+#include <QVBoxLayout>
+#include <QWindow>
 #include <QSignalSpy>
 
 #include <vtkBillboardTextActor3D.h>
 #include <vtkPropCollection.h>
 #include <vtkRenderer.h>
+
+#include <xcb/xcb.h>
+
+#include <cstdlib>
 #include <QTest>
 
 #include "geometry/head.h"
@@ -241,6 +250,47 @@ private slots:
         QCOMPARE(labels().size(), std::size_t{2});
         overlay.setBoxes({});
         QVERIFY(labels().empty());
+    }
+
+    // The viewport draws in a native GL window; the keyboard must stay with the main window: a
+    // click in the view focuses the viewport widget in an active window, a shortcut typed then
+    // still triggers, and on X11 the GL window does not take key events (X passes them on).
+    void aClickInTheViewLeavesTheShortcutsWorking() {
+        QWidget top;
+        auto* layout = new QVBoxLayout(&top);
+        auto* view = new VtkViewport(&top);
+        layout->addWidget(view);
+        auto* action = new QAction(&top);
+        action->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_K));
+        top.addAction(action);
+        int triggered = 0;
+        connect(action, &QAction::triggered, &top, [&] { ++triggered; });
+        top.resize(480, 360);
+        top.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&top));
+        QWindow* surface = nullptr;
+        for (QWindow* w : QGuiApplication::allWindows())
+            if (w != top.windowHandle() && w->surfaceType() == QSurface::OpenGLSurface && w->isVisible()) surface = w;
+        QVERIFY(surface != nullptr);
+        QTRY_VERIFY(surface->isExposed());
+        QVERIFY(!view->grab().isNull());
+
+        QTest::mouseClick(surface, Qt::LeftButton, {}, QPoint(100, 100));
+        QTRY_COMPARE(QApplication::focusWidget(), static_cast<QWidget*>(view));
+        QCOMPARE(QApplication::activeWindow(), &top);
+        QTest::keyClick(top.windowHandle(), Qt::Key_K, Qt::ControlModifier);
+        QCOMPARE(triggered, 1);
+
+        if (auto* x11 = qGuiApp->nativeInterface<QNativeInterface::QX11Application>()) {
+            xcb_connection_t* c = x11->connection();
+            const auto id = static_cast<xcb_window_t>(surface->winId());
+            xcb_get_window_attributes_reply_t* a = xcb_get_window_attributes_reply(c, xcb_get_window_attributes(c, id), nullptr);
+            QVERIFY(a != nullptr);
+            const std::uint32_t mask = a->your_event_mask;
+            std::free(a);
+            QCOMPARE(mask & std::uint32_t{XCB_EVENT_MASK_KEY_PRESS | XCB_EVENT_MASK_KEY_RELEASE}, std::uint32_t{0});
+            QVERIFY(mask & std::uint32_t{XCB_EVENT_MASK_BUTTON_PRESS});  // the mouse still comes here
+        }
     }
 
     void appendingGrowsGeometrically() {

@@ -11,9 +11,11 @@
 // frames cost only what VTK draws (measured: 0.6 ms for the table's repaint, 2 ms for a GL
 // frame that only clears).
 //
-// The window takes no keyboard focus (the VtkViewport widget keeps it, so that the main window's
-// shortcuts still work) and hands its mouse, wheel and key events to the widget, where
-// VtkViewport's handlers and the pages' event filters see them as before.
+// The window hands its mouse and wheel events to the widget, where VtkViewport's handlers and
+// the pages' event filters see them as before. The keyboard stays with the main window, so that
+// its shortcuts work with the pointer over a viewport (tried with xdotool under Xvfb): the window
+// takes no focus, a click on it activates the main window and focuses the VtkViewport widget,
+// and on X11 it does not select key events, so X passes them to the main window.
 #pragma once
 
 #include <QWindow>

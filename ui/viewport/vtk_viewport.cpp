@@ -109,10 +109,11 @@ void forEachChunk(const std::vector<vtkSmartPointer<vtkProp3D>>& clouds, F&& f) 
 // Draws at most `budget` points of the clouds: each chunk's poly-vertex cell is cut to the same
 // fraction of its drawn ids (a prefix, which PointStreamActor keeps in a random order). Only a
 // chunk whose cut changes is modified, so at rest nothing is uploaded again. Returns the points
-// drawn.
-std::size_t applyPointBudget(const std::vector<vtkSmartPointer<vtkProp3D>>& clouds, std::size_t budget) {
+// drawn; `available` gets the points there are to draw.
+std::size_t applyPointBudget(const std::vector<vtkSmartPointer<vtkProp3D>>& clouds, std::size_t budget, std::size_t* available = nullptr) {
     std::size_t total = 0;
     forEachChunk(clouds, [&](vtkCellArray& verts) { total += static_cast<std::size_t>(verts.GetNumberOfConnectivityIds()); });
+    if (available != nullptr) *available = total;
     const double fraction = budget == 0 || total <= budget ? 1.0 : static_cast<double>(budget) / static_cast<double>(total);
     std::size_t drawn = 0;
     forEachChunk(clouds, [&](vtkCellArray& verts) {
@@ -242,12 +243,15 @@ void VtkViewport::paintFrame(unsigned framebuffer) {
         // A dead band keeps the drawn set (and the chunks' index buffers) still while frames
         // are near the target.
         const double scale = std::clamp(kTargetFrameMs / std::max(d_->lastPaintMs, 1.0), 0.5, 2.0);
-        if (scale < 0.8 || (scale > 1.25 && d_->pointsDrawn >= d_->pointBudget)) {
+        // The budget binds when the frame drew all of it (each chunk's share is rounded down).
+        const bool binding = d_->pointsDrawn + d_->pointBudget / 100 >= d_->pointBudget;
+        if (scale < 0.8 || (scale > 1.25 && binding)) {
             const double next = static_cast<double>(d_->pointBudget) * scale;
             d_->pointBudget = static_cast<std::size_t>(std::clamp(next, 20'000.0, 100'000'000.0));
         }
     }
-    d_->pointsDrawn = applyPointBudget(d_->clouds, d_->pointBudget);
+    std::size_t available = 0;
+    d_->pointsDrawn = applyPointBudget(d_->clouds, d_->pointBudget, &available);
     window->Render();
     state->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
     state->vtkglDrawBuffer(framebuffer == 0 ? GL_BACK : GL_COLOR_ATTACHMENT0);
@@ -258,6 +262,12 @@ void VtkViewport::paintFrame(unsigned framebuffer) {
     state->vtkglClear(GL_COLOR_BUFFER_BIT);
     state->Pop();
     d_->lastPaintMs = static_cast<double>(d_->sinceFrame.nsecsElapsed()) / 1e6;
+    // At rest the picture refines itself: a thinned frame that was quicker than the target asks
+    // for another, whose budget grows (at most doubling), until every point shows or frames
+    // reach the target. A board given at once is first drawn thin, then filled in.
+    if (d_->adaptiveBudget && d_->pointsDrawn < available && d_->pointsDrawn + d_->pointBudget / 100 >= d_->pointBudget &&
+        d_->lastPaintMs * 1.25 < kTargetFrameMs)
+        render();
     emit frameRendered();
 }
 
