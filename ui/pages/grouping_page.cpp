@@ -132,27 +132,33 @@ void GroupingPage::redraw() {
         feeder_->stop();
         cloud_->clear();
     } else {
-        // Points coloured by group; the others (glass, stray) dim.
+        // Points coloured by group; the others (glass, stray) dim. Positions and colours are made
+        // a slice per frame with the drawing (point_feeder.h): for a board of 1.4 M points they
+        // were 30-45 ms of the UI thread at once.
         const PointCloud& pts = board->points;
-        std::vector<int> groupOf(pts.size(), -1);
+        auto groupOf = std::make_shared<std::vector<int>>(pts.size(), -1);
         for (const auto& g : model_.groups().groups)
-            for (auto i : g.points) groupOf[i] = g.id;
-        std::vector<float> xyz(3 * pts.size());
-        std::vector<std::uint8_t> rgb(3 * pts.size());
+            for (auto i : g.points) (*groupOf)[i] = g.id;
         std::array<double, 6> bounds{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
-        for (std::size_t i = 0; i < pts.size(); ++i) {
-            const Eigen::Vector3f p = pts.position(i);
-            for (std::size_t k = 0; k < 3; ++k) {
-                bounds[2 * k] = std::min(bounds[2 * k], double(p[static_cast<Eigen::Index>(k)]));
-                bounds[2 * k + 1] = std::max(bounds[2 * k + 1], double(p[static_cast<Eigen::Index>(k)]));
-            }
-            const Rgb c = groupOf[i] < 0 ? Rgb{70, 75, 85} : groupColour(groupOf[i]);
-            for (std::size_t k = 0; k < 3; ++k) {
-                xyz[3 * i + k] = p[static_cast<Eigen::Index>(k)];
-                rgb[3 * i + k] = k == 0 ? c.r : k == 1 ? c.g : c.b;
+        for (const auto& g : model_.groups().groups) {
+            for (Eigen::Index k = 0; k < 3; ++k) {
+                bounds[static_cast<std::size_t>(2 * k)] = std::min(bounds[static_cast<std::size_t>(2 * k)], double(g.bounds.min[k]));
+                bounds[static_cast<std::size_t>(2 * k + 1)] = std::max(bounds[static_cast<std::size_t>(2 * k + 1)], double(g.bounds.max[k]));
             }
         }
-        feeder_->feed(std::move(xyz), std::move(rgb));  // drawn over the next frames, not in one
+        feeder_->feed(pts.size(), [board, groupOf](std::size_t first, std::size_t n, float* xyz, std::uint8_t* rgb) {
+            for (std::size_t i = 0; i < n; ++i) {
+                const Eigen::Vector3f p = board->points.position(first + i);
+                const int g = (*groupOf)[first + i];
+                const Rgb c = g < 0 ? Rgb{70, 75, 85} : groupColour(g);
+                xyz[3 * i] = p.x();
+                xyz[3 * i + 1] = p.y();
+                xyz[3 * i + 2] = p.z();
+                rgb[3 * i] = c.r;
+                rgb[3 * i + 1] = c.g;
+                rgb[3 * i + 2] = c.b;
+            }
+        });
         const auto& gr = model_.groups();
         int flagged = 0;
         for (const auto& g : gr.groups) flagged += g.flagged();
@@ -163,7 +169,7 @@ void GroupingPage::redraw() {
                               .arg(gr.glassPoints)
                               .arg(gr.strayPoints));
         view_->setStandardView(StandardView::Top);
-        if (!pts.empty()) view_->resetCamera(bounds);  // the whole board, not the first slice drawn
+        if (!model_.groups().groups.empty()) view_->resetCamera(bounds);  // every group, not the first slice drawn
     }
     table_->resizeColumnsToContents();  // headers and numbers shown whole
     redrawOverlay();

@@ -2,6 +2,8 @@
 #include "viewport/point_feeder.h"
 
 #include <algorithm>
+#include <memory>
+#include <utility>
 #include <span>
 #include <stdexcept>
 
@@ -15,36 +17,49 @@ PointFeeder::PointFeeder(PointStreamActor& cloud, VtkViewport& view, QObject* pa
     connect(&timer_, &QTimer::timeout, this, &PointFeeder::appendSlice);
 }
 
-void PointFeeder::feed(std::vector<float> xyz, std::vector<std::uint8_t> rgb) {
-    if (xyz.size() % 3 != 0 || rgb.size() != xyz.size()) throw std::invalid_argument("PointFeeder: xyz and rgb must be 3 values a point each");
+void PointFeeder::feed(std::size_t count, Fill fill) {
     stop();
     cloud_.clear();
-    xyz_ = std::move(xyz);
-    rgb_ = std::move(rgb);
-    next_ = 0;
+    fill_ = std::move(fill);
+    count_ = fill_ ? count : 0;
     appendSlice();
     if (feeding()) timer_.start();
 }
 
+void PointFeeder::feed(std::vector<float> xyz, std::vector<std::uint8_t> rgb) {
+    if (xyz.size() % 3 != 0 || rgb.size() != xyz.size()) throw std::invalid_argument("PointFeeder: xyz and rgb must be 3 values a point each");
+    auto points = std::make_shared<const std::pair<std::vector<float>, std::vector<std::uint8_t>>>(std::move(xyz), std::move(rgb));
+    const std::size_t n = points->first.size() / 3;
+    feed(n, [points](std::size_t first, std::size_t k, float* dstXyz, std::uint8_t* dstRgb) {
+        std::copy_n(points->first.begin() + static_cast<std::ptrdiff_t>(3 * first), 3 * k, dstXyz);
+        std::copy_n(points->second.begin() + static_cast<std::ptrdiff_t>(3 * first), 3 * k, dstRgb);
+    });
+}
+
 void PointFeeder::stop() {
     timer_.stop();
-    xyz_.clear();
-    rgb_.clear();
+    fill_ = {};
+    count_ = 0;
     next_ = 0;
 }
 
 void PointFeeder::appendSlice() {
     const std::size_t n = std::min(slice_, count() - next_);
     if (n > 0) {
-        cloud_.append(std::span<const float>(xyz_).subspan(3 * next_, 3 * n), std::span<const std::uint8_t>(rgb_).subspan(3 * next_, 3 * n));
+        xyz_.resize(3 * n);
+        rgb_.resize(3 * n);
+        fill_(next_, n, xyz_.data(), rgb_.data());
+        cloud_.append(xyz_, rgb_);
         next_ += n;
         view_.render();
     }
     if (!feeding()) {
         timer_.stop();
+        fill_ = {};
+        count_ = 0;
+        next_ = 0;
         xyz_ = {};
         rgb_ = {};
-        next_ = 0;
         emit finished();
     }
 }

@@ -52,7 +52,11 @@ void ViewportSurface::paint() {
     context->swapBuffers(this);
 }
 
-void ViewportSurface::exposeEvent(QExposeEvent*) { paint(); }
+// An expose asks for a frame rather than drawing one: a page that appears exposes its window
+// twice (mapped, then laid out), and two full frames in a row were one long stall.
+void ViewportSurface::exposeEvent(QExposeEvent*) {
+    if (isExposed()) requestUpdate();
+}
 
 bool ViewportSurface::event(QEvent* event) {
     switch (event->type()) {
