@@ -472,8 +472,28 @@ private slots:
         view.add(cloud);
         view.setStandardView(StandardView::Top);
         view.resetCamera({0.0, 100.0, 0.0, 100.0, 0.0, 1.0});
-        view.grab();
+        // Every point, then a budget on the settled cloud: the last chunk, partly filled, is
+        // thinned evenly like the full one, so the picture still reaches the grid's last row (a
+        // prefix of that chunk in arrival order cut the top eighth of the grid off).
+        auto rowsWithPoints = [&](const QImage& image) {
+            int first = image.height(), last = -1;
+            for (int y = 0; y < image.height(); ++y) {
+                if (countNear(image.copy(0, y, image.width(), 1), headColour(Head::A)) == 0) continue;
+                first = std::min(first, y);
+                last = std::max(last, y);
+            }
+            return std::pair{first, last};
+        };
+        view.setPointBudget(0);
+        const auto all = rowsWithPoints(view.grab());
+        cloud.settle();
+        QVERIFY(cloud.settled());
+        view.setPointBudget(50'000);
+        const auto thinned = rowsWithPoints(view.grab());
         QVERIFY(view.pointsDrawnLastFrame() <= view.pointBudget());
+        QVERIFY2(std::abs(thinned.first - all.first) <= 3 && std::abs(thinned.second - all.second) <= 3,
+                 qPrintable(QStringLiteral("rows %1-%2 drawn, %3-%4 with every point").arg(thinned.first).arg(thinned.second).arg(all.first).arg(all.second)));
+        QVERIFY_THROWS_EXCEPTION(std::logic_error, cloud.append(std::span<const float>(xyz).first(3), Head::A));
         for (const QPoint p : {QPoint(view.width() / 3, view.height() / 3), QPoint(view.width() / 2, view.height() / 2)}) {
             const auto hit = view.pickPoint(p);
             QVERIFY(hit.has_value());
@@ -481,6 +501,10 @@ private slots:
             const auto i = static_cast<std::size_t>(hit->id);
             for (std::size_t k = 0; k < 3; ++k) QVERIFY(std::abs(xyz[3 * i + k] - hit->position[k]) < 1e-4);
         }
+        cloud.clear();
+        QVERIFY(!cloud.settled());
+        cloud.append(std::span<const float>(xyz).first(3), Head::A);
+        QCOMPARE(cloud.size(), std::size_t{1});
     }
 };
 

@@ -36,6 +36,10 @@ GroupingPage::GroupingPage(GroupingModel& model, QWidget* parent) : QWidget(pare
     cloud_->setDisplayBudget(3'000'000);
     view_->add(*cloud_);
     feeder_ = new PointFeeder(*cloud_, *view_, this);
+    connect(feeder_, &PointFeeder::finished, this, [this] {
+        cloud_->settle();  // the board is complete: a point budget thins every part of it evenly
+        view_->render();
+    });
     overlay_ = std::make_unique<BoardOverlay>(*view_);
     overlay_->setBoard(1050, 550);
 

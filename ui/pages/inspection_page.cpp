@@ -170,6 +170,7 @@ InspectionPage::InspectionPage(CatalogueModel& catalogue, QWidget* parent) : QWi
                     xyz.push_back(p.z());
                 }
                 cloud_->append(xyz, Rgb{250, 250, 120});
+                cloud_->settle();  // complete: a point budget thins it evenly
             } catch (const Error& e) {
                 emit logMessage(tr("No point cloud: %1").arg(QString::fromStdString(e.what())));
             }

@@ -235,6 +235,7 @@ struct PointStreamActor::Impl {
     std::size_t stride = 1;  // the drawn points are the multiples of stride below count
     std::size_t drawn = 0;
     float pointSize = 2.0f;
+    bool settled = false;  // settle(): no more points until clear()
 
     Impl() { assembly->PickableOn(); }
 
@@ -242,6 +243,7 @@ struct PointStreamActor::Impl {
     // its point `first` into the chunk's arrays.
     template <class Write>
     void append(std::size_t k, Write&& write) {
+        if (settled) throw std::logic_error("PointStreamActor::append: the cloud was settled; clear() it first");
         std::size_t done = 0;
         while (done < k) {
             const std::size_t c = count / kChunkPoints;
@@ -345,7 +347,22 @@ void PointStreamActor::clear() {
     d_->count = 0;
     d_->drawn = 0;
     d_->stride = 1;
+    d_->settled = false;
 }
+
+void PointStreamActor::settle() {
+    d_->settled = true;
+    if (d_->count == 0) return;
+    Chunk& last = *d_->chunks[(d_->count - 1) / kChunkPoints];
+    if (last.shuffled) return;  // full: shuffled when it filled
+    d_->drawn -= last.drawn;
+    last.shuffle(d_->stride);
+    d_->drawn += last.drawn;
+    last.setCellEnd();
+    last.markModified();
+}
+
+bool PointStreamActor::settled() const noexcept { return d_->settled; }
 
 std::size_t PointStreamActor::size() const noexcept { return d_->count; }
 std::size_t PointStreamActor::capacity() const noexcept {

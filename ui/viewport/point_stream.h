@@ -51,6 +51,13 @@ public:
     // Removes every point; keeps the allocated capacity for the next scan.
     void clear();
 
+    // For a cloud that is complete (the grouping's board, an artifact's cloud): the last, partly
+    // filled chunk stores its points in the random order of a full one, so that a viewport's
+    // point budget thins it evenly. Its prefix in arrival order would be the first rows scanned:
+    // a tool cut in half on the screen. append() after it throws std::logic_error until clear().
+    void settle();
+    bool settled() const noexcept;
+
     std::size_t size() const noexcept;           // points appended since the last clear()
     std::size_t capacity() const noexcept;       // points the chunks hold without reallocating
     std::size_t reallocations() const noexcept;  // times points held were copied to a larger array
