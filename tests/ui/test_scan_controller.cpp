@@ -84,6 +84,17 @@ class TestScanController : public QObject {
         return s;
     }
 
+    // The settings of a curator's gantry on serial ports: here a simulator started by the test.
+    static ScanSettings portSettings(const pipeline::SimulatedGantry& sim, const std::filesystem::path& work) {
+        ScanSettings s;
+        s.demoGantry = false;
+        s.motionPort = QString::fromStdString(sim.motion());
+        s.sensorsPort = QString::fromStdString(sim.sensors());
+        s.workFolder = QString::fromStdString(work.string());
+        s.region = {100, 100, 400, 300};
+        return s;
+    }
+
 private slots:
     void initTestCase() {
         QVERIFY(dir_.isValid());
@@ -292,13 +303,7 @@ private slots:
         std::filesystem::create_directories(work);
         pipeline::SimulatedGantry sim(work, "alarm", {"--artifacts", "1", "--seed", "4", "--speed", "100", "--alarm-after", "30"});
         ScanController c;
-        ScanSettings s;
-        s.demoGantry = false;
-        s.motionPort = QString::fromStdString(sim.motion());
-        s.sensorsPort = QString::fromStdString(sim.sensors());
-        s.workFolder = QString::fromStdString(work.string());
-        s.region = {100, 100, 400, 300};
-        c.setSettings(s);
+        c.setSettings(portSettings(sim, work));
         QSignalSpy problems(&c, &ScanController::problem);
         c.connectGantry();
         QCOMPARE(c.state(), State::Connected);
@@ -320,13 +325,7 @@ private slots:
         // Both links hang up half a second after the hub's HELLO, then take a reconnect.
         pipeline::SimulatedGantry sim(work, "glitch", {"--artifacts", "1", "--seed", "4", "--speed", "5", "--disconnect-after", "0.5"});
         ScanController c;
-        ScanSettings s;
-        s.demoGantry = false;
-        s.motionPort = QString::fromStdString(sim.motion());
-        s.sensorsPort = QString::fromStdString(sim.sensors());
-        s.workFolder = QString::fromStdString(work.string());
-        s.region = {100, 100, 400, 300};
-        c.setSettings(s);
+        c.setSettings(portSettings(sim, work));
         QSignalSpy problems(&c, &ScanController::problem);
         QSignalSpy finished(&c, &ScanController::scanFinished);
         QStringList log;
@@ -359,13 +358,7 @@ private slots:
         std::filesystem::create_directories(work);
         auto sim = std::make_unique<pipeline::SimulatedGantry>(work, "gone", std::vector<std::string>{"--artifacts", "1", "--seed", "4", "--speed", "100"});
         ScanController c;
-        ScanSettings s;
-        s.demoGantry = false;
-        s.motionPort = QString::fromStdString(sim->motion());
-        s.sensorsPort = QString::fromStdString(sim->sensors());
-        s.workFolder = QString::fromStdString(work.string());
-        s.region = {100, 100, 400, 300};
-        c.setSettings(s);
+        c.setSettings(portSettings(*sim, work));
         QSignalSpy problems(&c, &ScanController::problem);
         double fraction = 0;
         connect(&c, &ScanController::progressChanged, this, [&fraction](double f, double, const QString&) { fraction = f; });
@@ -385,7 +378,7 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(c.state(), State::Failed, kLong);
         QVERIFY(c.canResume());
         QTRY_VERIFY_WITH_TIMEOUT(!c.busy(), kLong);
-        QCOMPARE(ScanController::unfinishedSessions(s.workFolder), QStringList{c.sessionFolder()});
+        QCOMPARE(ScanController::unfinishedSessions(c.settings().workFolder), QStringList{c.sessionFolder()});
     }
 
     void unlockAndHomeAreTheWayOutOfAnAlarm() {
@@ -393,12 +386,7 @@ private slots:
         std::filesystem::create_directories(work);
         pipeline::SimulatedGantry sim(work, "pressed", {"--artifacts", "1", "--seed", "4", "--speed", "100", "--hard-limit-hit"});
         ScanController c;
-        ScanSettings s;
-        s.demoGantry = false;
-        s.motionPort = QString::fromStdString(sim.motion());
-        s.sensorsPort = QString::fromStdString(sim.sensors());
-        s.workFolder = QString::fromStdString(work.string());
-        c.setSettings(s);
+        c.setSettings(portSettings(sim, work));  // the region is not used: nothing is scanned
         QSignalSpy problems(&c, &ScanController::problem);
         QSignalSpy finished(&c, &ScanController::motionActionFinished);
         QVERIFY(!c.canDriveMotion());
@@ -437,9 +425,7 @@ private slots:
 
         // A controller without homing cannot home: the failure says why.
         pipeline::SimulatedGantry plain(work, "nohoming", {"--artifacts", "0", "--speed", "100", "--homing-disabled"});
-        s.motionPort = QString::fromStdString(plain.motion());
-        s.sensorsPort = QString::fromStdString(plain.sensors());
-        c.setSettings(s);
+        c.setSettings(portSettings(plain, work));
         c.homeGantry();
         QVERIFY(finished.wait(kLong) || finished.count() == 3);
         QCOMPARE(finished.count(), 3);
