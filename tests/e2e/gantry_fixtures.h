@@ -3,7 +3,12 @@
 // that loops reconnecting and homing never ends, and fails there), and the session's plan.
 #pragma once
 
+#include <fcntl.h>
+#include <sys/types.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -55,6 +60,39 @@ inline CommandResult scanWithin(int seconds, const SimProcess& sim, const std::f
                                               sim.motion() + "' --sensors '" + sim.sensors() + "' --session '" + session.string() +
                                               "' --region " + region + " --pitch 0.5 " + extra,
                       dir.path());
+}
+
+// The reference scan of the scene on a plain controller, into dir/clean: whether it worked (and
+// what it printed when not) and how long it took.
+struct CleanScan {
+    bool ok = false;
+    double seconds = 0;
+    std::string message;
+};
+
+inline CleanScan cleanScan(const Scene& scene, const ScratchDir& dir) {
+    SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40"});
+    if (!sim.ready()) return {false, 0, sim.log()};
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = scanWithin(120, sim, dir / "clean", scene.region, dir);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return {r.exitCode == 0, seconds, r.out + r.err};
+}
+
+// `lithoscan-cli scan` started in the background (its output to /dev/null), for a test that
+// kills or stops it mid-scan. Returns the child's pid.
+inline pid_t startScan(const SimProcess& sim, const std::filesystem::path& session, const std::string& region) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        const int devnull = ::open("/dev/null", O_WRONLY);
+        ::dup2(devnull, 1);
+        ::dup2(devnull, 2);
+        const std::string s = session.string(), m = sim.motion(), n = sim.sensors();
+        ::execl(LITHOSCAN_CLI, LITHOSCAN_CLI, "scan", "--motion", m.c_str(), "--sensors", n.c_str(), "--session", s.c_str(),
+                "--region", region.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    return pid;
 }
 
 inline std::size_t expectedProfiles(const std::filesystem::path& session) {

@@ -6,7 +6,6 @@
 
 #include <atomic>
 #include <future>
-#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <cstdio>
@@ -37,6 +36,9 @@ using lithoscan::test::makeScene;
 using lithoscan::test::scan;
 using lithoscan::test::scanWithin;
 using lithoscan::test::expectedProfiles;
+using lithoscan::test::CleanScan;
+using lithoscan::test::cleanScan;
+using lithoscan::test::startScan;
 
 TEST(Gantry, CleanScanKeepsEveryProfileExactlyOnce) {
     ScratchDir dir;
@@ -62,15 +64,9 @@ TEST(Gantry, CleanScanKeepsEveryProfileExactlyOnce) {
 TEST(Gantry, FaultsOnTheLineEndWithTheSamePoints) {
     ScratchDir dir;
     const Scene scene = makeScene(dir);
-    double cleanSeconds = 0;
-    {
-        SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40"});
-        ASSERT_TRUE(sim.ready()) << sim.log();
-        const auto t0 = std::chrono::steady_clock::now();
-        const auto r = scan(sim, dir / "clean", scene.region, dir);
-        cleanSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
-    }
+    const CleanScan clean = cleanScan(scene, dir);
+    ASSERT_TRUE(clean.ok) << clean.message;
+    const double cleanSeconds = clean.seconds;
     // The disconnect comes about halfway through the scan (an input, not a checked timing).
     char half[32];
     std::snprintf(half, sizeof half, "%.2f", std::max(0.3, 0.45 * cleanSeconds));
@@ -160,16 +156,7 @@ TEST(Gantry, AScanKilledHalfwayResumesToTheSamePoints) {
     const auto session = dir / "killed";
     const std::size_t expected = expectedProfiles(dir / "clean");
     // Start a scan and SIGKILL it once about half the profiles are in its journal.
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        const int devnull = ::open("/dev/null", O_WRONLY);
-        ::dup2(devnull, 1);
-        ::dup2(devnull, 2);
-        const std::string s = session.string(), m = sim.motion(), n = sim.sensors();
-        ::execl(LITHOSCAN_CLI, LITHOSCAN_CLI, "scan", "--motion", m.c_str(), "--sensors", n.c_str(), "--session", s.c_str(),
-                "--region", scene.region.c_str(), static_cast<char*>(nullptr));
-        ::_exit(127);
-    }
+    const pid_t pid = startScan(sim, session, scene.region);
     std::size_t have = 0;
     for (int i = 0; i < 600 && have < expected / 2; ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -247,16 +234,7 @@ TEST(Gantry, StoppingAScanKeepsTheControllersPosition) {
     SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "10"});
     ASSERT_TRUE(sim.ready()) << sim.log();
     const auto session = dir / "stopped";
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        const int devnull = ::open("/dev/null", O_WRONLY);
-        ::dup2(devnull, 1);
-        ::dup2(devnull, 2);
-        const std::string s = session.string(), m = sim.motion(), n = sim.sensors();
-        ::execl(LITHOSCAN_CLI, LITHOSCAN_CLI, "scan", "--motion", m.c_str(), "--sensors", n.c_str(), "--session", s.c_str(),
-                "--region", scene.region.c_str(), static_cast<char*>(nullptr));
-        ::_exit(127);
-    }
+    const pid_t pid = startScan(sim, session, scene.region);
     std::size_t have = 0;
     for (int i = 0; i < 600 && have < 500; ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -349,11 +327,8 @@ TEST(Gantry, ARegionBeyondTheTravelEndsAtTheSoftLimitWithTheJournalIntact) {
 TEST(Gantry, ScansAreTheSameWhateverOffsetOrHomingDirectionTheControllerHad) {
     ScratchDir dir;
     const Scene scene = makeScene(dir);
-    {
-        SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40"});
-        ASSERT_TRUE(sim.ready()) << sim.log();
-        ASSERT_EQ(scanWithin(120, sim, dir / "clean", scene.region, dir).exitCode, 0);
-    }
+    const CleanScan clean = cleanScan(scene, dir);
+    ASSERT_TRUE(clean.ok) << clean.message;
     struct Case {
         const char* name;
         std::vector<std::string> args;

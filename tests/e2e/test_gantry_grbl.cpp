@@ -66,14 +66,9 @@ std::pair<long, long> statusCounts(const std::string& log) {
 TEST(GantryGrbl, MergedStatusReportsNeitherBreakNorStallAScan) {
     ScratchDir dir;
     const Scene scene = makeScene(dir);
-    double cleanSeconds = 0;
-    {
-        SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40"});
-        ASSERT_TRUE(sim.ready()) << sim.log();
-        const auto t0 = std::chrono::steady_clock::now();
-        ASSERT_EQ(scanWithin(120, sim, dir / "clean", scene.region, dir).exitCode, 0);
-        cleanSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
+    const CleanScan clean = cleanScan(scene, dir);
+    ASSERT_TRUE(clean.ok) << clean.message;
+    const double cleanSeconds = clean.seconds;
     SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40", "--report-interval", "400"});
     ASSERT_TRUE(sim.ready()) << sim.log();
     const auto session = dir / "merged";
@@ -104,11 +99,8 @@ TEST(GantryGrbl, MergedStatusReportsNeitherBreakNorStallAScan) {
 TEST(GantryGrbl, ScansAreTheSameWhateverWorkSystemAnotherProgramLeft) {
     ScratchDir dir;
     const Scene scene = makeScene(dir);
-    {
-        SimProcess sim(dir.path(), {"--scene", scene.file, "--speed", "40"});
-        ASSERT_TRUE(sim.ready()) << sim.log();
-        ASSERT_EQ(scanWithin(120, sim, dir / "clean", scene.region, dir).exitCode, 0);
-    }
+    const CleanScan clean = cleanScan(scene, dir);
+    ASSERT_TRUE(clean.ok) << clean.message;
     struct Case {
         const char* name;
         std::vector<std::string> args;
