@@ -46,8 +46,8 @@ struct VtkViewport::Impl {
     };
     std::vector<Mesh> meshes;
     InteractionMode mode = InteractionMode::Trackball;
-    QOpenGLContext* context = nullptr;  // the widget's, while it exists
-    QSurface* surface = nullptr;        // the surface Qt made it current on
+    QOpenGLContext* context = nullptr;  // the viewport's own (ensureContext), owned by it
+    QSurface* surface = nullptr;        // its native window (viewport_surface.h)
 
     // Device pixels of the widget (VTK works in them, Qt's events in logical pixels).
     double dpr = 1.0;
@@ -57,7 +57,7 @@ struct VtkViewport::Impl {
     // painting never takes more than about half of the UI thread whatever a frame costs.
     std::size_t pointBudget = VtkViewport::kDefaultPointBudget;
     bool adaptiveBudget = true;
-    QTimer renderTimer;          // single shot: the deferred update()
+    QTimer renderTimer;          // single shot: the deferred frame request
     QElapsedTimer sinceFrame;    // since the last paint started
     double lastPaintMs = 0;
     std::size_t pointsDrawn = 0;  // in the last frame
