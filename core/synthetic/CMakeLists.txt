@@ -12,6 +12,7 @@ add_library(lithoscan_synthetic
   board_scene.cpp
   scene_json.cpp
   head_sampler.cpp
+  surface_samples.cpp
 )
 target_link_libraries(lithoscan_synthetic
   PUBLIC lithoscan_mesh
