@@ -6,9 +6,9 @@ if(TARGET benchmark::benchmark)
   lithoscan_warnings(bench_ply_io)
 endif()
 
-# Surface reconstruction (issue 3): Lithoscan against PCL's greedy projection and the seed
-# paper's Table 1. A plain main(): every step is measured in a forked child for its own peak
-# memory, which Google Benchmark's in-process loop cannot give.
+# Surface reconstruction (issues 3 and 17): Lithoscan against PCL's greedy projection, CGAL's
+# advancing front and the seed paper's Table 1. A plain main(): every step is measured in a
+# forked child for its own peak memory, which Google Benchmark's in-process loop cannot give.
 add_executable(bench_reconstruction
   bench_reconstruction.cpp
   bench_support_child.cpp
@@ -16,6 +16,11 @@ add_executable(bench_reconstruction
 target_link_libraries(bench_reconstruction PRIVATE lithoscan_reconstruction lithoscan_synthetic lithoscan_mesh TBB::tbb)
 lithoscan_warnings(bench_reconstruction)
 if(LITHOSCAN_BENCH_PCL)
+  # PCL's VTK finds Qt 5, which defines the versionless Qt::Gui; Qt 6's Widgets (bench_viewport
+  # below) then refuses to load. Found first, Qt 6 owns the versionless targets.
+  if(LITHOSCAN_BUILD_UI)
+    find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets)
+  endif()
   find_package(PCL 1.13 REQUIRED COMPONENTS common io search features surface kdtree)
   target_sources(bench_reconstruction PRIVATE bench_reconstruction_pcl_support.cpp)
   target_compile_definitions(bench_reconstruction PRIVATE LITHOSCAN_WITH_PCL)
@@ -27,6 +32,18 @@ if(LITHOSCAN_BENCH_PCL)
   target_link_libraries(bench_reconstruction PRIVATE
     ${PCL_COMMON_LIBRARY} ${PCL_SEARCH_LIBRARY} ${PCL_KDTREE_LIBRARY} ${PCL_FEATURES_LIBRARY}
     ${PCL_SURFACE_LIBRARY})
+endif()
+# CGAL's advancing-front reconstruction as the second anchor (issue 17), with its Delaunay
+# triangulation built in parallel when CGAL finds TBB.
+if(LITHOSCAN_BENCH_CGAL)
+  find_package(CGAL REQUIRED)
+  include(CGAL_TBB_support)
+  target_sources(bench_reconstruction PRIVATE bench_reconstruction_cgal_support.cpp)
+  target_compile_definitions(bench_reconstruction PRIVATE LITHOSCAN_WITH_CGAL)
+  target_link_libraries(bench_reconstruction PRIVATE CGAL::CGAL)
+  if(TARGET CGAL::TBB_support)
+    target_link_libraries(bench_reconstruction PRIVATE CGAL::TBB_support)
+  endif()
 endif()
 
 # Hole filling (issue 4): Lithoscan against CGAL's triangulate_refine_and_fair_hole and the seed
