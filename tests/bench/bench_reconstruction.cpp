@@ -634,7 +634,7 @@ void printMeshes(const std::vector<Row>& rows, bool md) {
                   withThousands(f.boundaryLoops), format("%.1f", f.borderLength), withThousands(f.nonManifold), withThousands(f.inconsistent),
                   withThousands(f.degenerate), withThousands(f.components),
                   f.oriented ? withThousands(f.orientationConflicts) : "-", format("%.4f", f.covered),
-                  format("%.3f", f.p95), format("%.3f", f.max), withThousands(f.wrong)});
+                  format("%.4f", f.p95), format("%.4f", f.max), withThousands(f.wrong)});
     };
     for (const Row& r : rows) {
         add(r, "Lithoscan", r.lithoscan);
