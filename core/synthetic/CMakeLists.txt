@@ -13,6 +13,7 @@ add_library(lithoscan_synthetic
   scene_json.cpp
   head_sampler.cpp
   surface_samples.cpp
+  punched_holes.cpp
 )
 target_link_libraries(lithoscan_synthetic
   PUBLIC lithoscan_mesh
