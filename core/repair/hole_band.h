@@ -20,8 +20,10 @@ struct BandOptions {
     // mean border edge lengths (the mean of the two loops' l) of the other loop...
     float maxWidth = 4.f;
     // ...and each loop is at least this many band widths across (two small holes near each
-    // other are no band).
-    float minLengthOverWidth = 4.f;
+    // other are no band). The board pipeline's knife: 37 (45 mm across, 1.2 mm wide); two
+    // punched holes facing each other across a coarse knife's blade (2.5 mm edges): 4.4-5.4,
+    // which 4 took for bands.
+    float minLengthOverWidth = 10.f;
 };
 
 // Do two loops (positions in loop order) run side by side all along? `la`, `lb`: their mean

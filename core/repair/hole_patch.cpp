@@ -7,6 +7,7 @@
 
 #include "base/error.h"
 #include "geometry/knn_index.h"
+#include "mesh/loop_triangulation.h"
 #include "reconstruction/local_delaunay.h"
 #include "reconstruction/triangle_assembly.h"
 #include "repair/hole_crease.h"
@@ -184,7 +185,7 @@ bool runs(const Triangle& t, std::uint32_t a, std::uint32_t b) {
 
 // The faces of the assembly that are new, turned to agree with the existing faces they join,
 // and without any that would give an edge a third face or run a half-edge twice.
-std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
+std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all, double minShape) {
     // Everything by the faces about each vertex (these sets are small, and sorting or hashing
     // their edges cost more than the triangulation).
     const std::size_t n = local.pts.size();
@@ -224,6 +225,8 @@ std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
         if (old[f] >= 0) continue;
         Triangle t = all[f];
         if (!local.fillable[t[0]] || !local.fillable[t[1]] || !local.fillable[t[2]]) continue;
+        // A face without area against its edges is never emitted: its gap goes to the closing.
+        if (!properFace(local.pts, t, minShape)) continue;
         const long v = vote[find(f)];
         if (v == 0) continue;  // joins no existing face: an island
         if (v < 0) std::swap(t[1], t[2]);
@@ -254,39 +257,28 @@ std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all) {
     return kept;
 }
 
-// One round: couple and triangulate every loop (or, when `closeOnly`, only close them by the
-// assembly's minimum-area closing). Returns the number of faces added.
-std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loops,
-                      const HolePatchOptions& o, bool closeOnly) {
+// One round: couple and triangulate every loop (steps (2)-(6)); the gaps the rings leave are
+// closed afterwards (closeSmall). Returns the number of faces added.
+std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loops, const HolePatchOptions& o) {
     const std::vector<Eigen::Vector3f> surfaceNormal = faceNormals(local);
     const std::vector<Eigen::Vector3f> curveNormal =
-        closeOnly || !o.coupling.curve.follow ? std::vector<Eigen::Vector3f>{}
-                                              : coherentNormals(local, surfaceNormal, o.coupling.curve.maxFanDegrees);
+        !o.coupling.curve.follow ? std::vector<Eigen::Vector3f>{}
+                                 : coherentNormals(local, surfaceNormal, o.coupling.curve.maxFanDegrees);
     std::vector<float> maxEdge(local.pts.size(), 0.f);
     std::vector<std::uint32_t> patchPoints;
     std::vector<float> spacing;
     std::vector<Eigen::Vector3f> frames = surfaceNormal;
     std::vector<std::uint8_t> inPatch(local.pts.size(), 0);
     std::vector<std::uint8_t> flipped;  // new points whose frame faces away from the surroundings
-    std::size_t longest = 0;
     for (const auto& loop : loops) {
-        longest = std::max(longest, loop.size());
         std::vector<Eigen::Vector3f> pos;
         for (std::uint32_t v : loop) pos.push_back(local.pts[v]);
         const FittedPlane plane = fitPlane(pos);
-        CouplingResult c;
-        if (!closeOnly) {
-            // The surface's normals along the loop, for the couple curves (zero: not trusted).
-            std::vector<Eigen::Vector3f> nrm;
-            if (!curveNormal.empty())
-                for (std::uint32_t v : loop) nrm.push_back(curveNormal[v]);
-            c = couplePoints(pos, o.coupling, nrm);
-        }
-        else {
-            double per = 0;
-            for (std::size_t i = 0; i < pos.size(); ++i) per += (pos[(i + 1) % pos.size()] - pos[i]).norm();
-            c.meanEdgeLength = static_cast<float>(per / static_cast<double>(pos.size()));
-        }
+        // The surface's normals along the loop, for the couple curves (zero: not trusted).
+        std::vector<Eigen::Vector3f> nrm;
+        if (!curveNormal.empty())
+            for (std::uint32_t v : loop) nrm.push_back(curveNormal[v]);
+        const CouplingResult c = couplePoints(pos, o.coupling, nrm);
         const float l = c.meanEdgeLength;
         borderFrames(local, loop, c.newPoints, l, plane, frames);
         for (std::uint32_t v : loop) {
@@ -339,7 +331,7 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
     const PatchObstacles obstacles(local.pts, up, local.faces, 2.f * meanSpacing);
     assembly.setObstacleTest(
         [&obstacles](const Triangle& t, bool sectorsChecked) { return obstacles.cuts(t, sectorsChecked); });
-    if (!closeOnly && patchPoints.size() >= 4) {
+    if (patchPoints.size() >= 4) {
         std::vector<Eigen::Vector3f> pts, normals;
         for (std::uint32_t v : patchPoints) {
             pts.push_back(local.pts[v]);
@@ -353,10 +345,171 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
         const LocalRings rings = computeLocalRings(pts, normals, knn, spacing, ld);
         assembly.addPass(rings, patchPoints, maxEdge);
     }
-    assembly.closeSmallLoops(closeOnly ? std::min(o.finalCloseUpTo, longest) : o.closeGapsUpTo);
-    std::vector<Triangle> added = newFaces(local, assembly.takeTriangles());
+    // Orientation only: the gaps are closed by loop triangulation (closeSmall), not the assembly.
+    assembly.closeSmallLoops(0);
+    std::vector<Triangle> added = newFaces(local, assembly.takeTriangles(), o.minFaceShape);
     local.faces.insert(local.faces.end(), added.begin(), added.end());
     return added.size();
+}
+
+// A gap of three vertices with no area (u, b, w, b on the segment uw, to the tolerance): a
+// patch face runs along uw past b, a T-junction, and no face can close it. That face (w, u, y)
+// is split at b into (w, b, y) and (b, u, y), which closes the gap; only patch faces (the
+// mesh's own stay as they are), and only when both halves are proper faces.
+bool splitAcrossFlatGap(Local& local, const std::vector<std::uint32_t>& loop, double minShape) {
+    if (loop.size() != 3 || properFace(local.pts, {loop[0], loop[1], loop[2]}, minShape)) return false;
+    // The longest edge is the one b lies on.
+    std::size_t longest = 0;
+    float best = -1.f;
+    for (std::size_t i = 0; i < 3; ++i) {
+        const float d = (local.pts[loop[(i + 1) % 3]] - local.pts[loop[i]]).squaredNorm();
+        if (d > best) best = d, longest = i;
+    }
+    const std::uint32_t u = loop[longest], w = loop[(longest + 1) % 3], b = loop[(longest + 2) % 3];
+    for (std::size_t f = local.collar; f < local.faces.size(); ++f) {
+        const Triangle t = local.faces[f];
+        for (int k = 0; k < 3; ++k) {
+            // The face on edge u-w, in its own direction x -> z, third vertex y.
+            const std::uint32_t x = t[k], z = t[(k + 1) % 3], y = t[(k + 2) % 3];
+            if (!((x == u && z == w) || (x == w && z == u)) || y == b) continue;
+            const Triangle first{x, b, y}, second{b, z, y};
+            if (!properFace(local.pts, first, minShape) || !properFace(local.pts, second, minShape)) return false;
+            for (const Triangle& g : local.faces) {  // b - y must be no edge yet
+                const bool hasB = g[0] == b || g[1] == b || g[2] == b, hasY = g[0] == y || g[1] == y || g[2] == y;
+                if (hasB && hasY) return false;
+            }
+            local.faces[f] = first;
+            local.faces.push_back(second);
+            return true;
+        }
+    }
+    return false;
+}
+
+// A loop no patch without new points closes (its vertices joined by edges elsewhere, so every
+// triangulation needs a diagonal that is an edge already): a new point at its centre and a fan
+// of faces to it, when every face is proper and none folds back onto the face beside it.
+bool fanFromCentre(Local& local, std::vector<std::uint32_t> loop, double minShape) {
+    const std::size_t m = loop.size();
+    if (m < 3) return false;
+    // The faces beside the loop, each loop edge's: the fan runs against them.
+    std::vector<std::int64_t> beside(m, -1);
+    std::size_t forward = 0, backward = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+        const std::uint32_t a = loop[i], b = loop[(i + 1) % m];
+        for (std::size_t f = 0; f < local.faces.size(); ++f) {
+            const Triangle& t = local.faces[f];
+            for (int k = 0; k < 3; ++k) {
+                if (t[k] == b && t[(k + 1) % 3] == a) ++forward, beside[i] = static_cast<std::int64_t>(f);
+                if (t[k] == a && t[(k + 1) % 3] == b) ++backward, beside[i] = static_cast<std::int64_t>(f);
+            }
+        }
+    }
+    if (backward > forward) {
+        std::reverse(loop.begin(), loop.end());
+        std::reverse(beside.begin(), beside.end() - 1);  // edge i now runs loop[i] -> loop[i + 1]
+    }
+    Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+    for (std::uint32_t v : loop) centre += local.pts[v];
+    centre /= static_cast<float>(m);
+    const auto c = static_cast<std::uint32_t>(local.pts.size());
+    local.add(centre, kNone, true);
+    std::vector<Triangle> fan;
+    for (std::size_t i = 0; i < m; ++i) {
+        const Triangle t{loop[i], loop[(i + 1) % m], c};
+        bool ok = properFace(local.pts, t, minShape);
+        if (ok && beside[i] >= 0) {
+            const Triangle& u = local.faces[static_cast<std::size_t>(beside[i])];
+            const Eigen::Vector3f n = (local.pts[t[1]] - local.pts[t[0]]).cross(local.pts[t[2]] - local.pts[t[0]]);
+            const Eigen::Vector3f other = (local.pts[u[1]] - local.pts[u[0]]).cross(local.pts[u[2]] - local.pts[u[0]]);
+            // No face folded back onto its neighbour: a thin blade's margin turns the normal by
+            // up to 165 degrees (an edge angle of 15), a loop round it needs such faces.
+            ok = n.dot(other) >= -0.966f * n.norm() * other.norm();
+        }
+        if (!ok) {
+            local.pts.pop_back(), local.global.pop_back(), local.fillable.pop_back();
+            return false;
+        }
+        fan.push_back(t);
+    }
+    local.faces.insert(local.faces.end(), fan.begin(), fan.end());
+    return true;
+}
+
+// The loops of at most `upTo` edges closed without new points by loop triangulation
+// (mesh/loop_triangulation.h): the minimum-area patch of proper faces, avoiding folds onto the
+// faces beside the loop and faces that cut the faces about the hole (patch_obstacles.h) where
+// any patch does. Removes the loops it closed from `loops`.
+void closeSmallOnce(Local& local, std::vector<std::vector<std::uint32_t>>& loops, std::size_t upTo,
+                    const HolePatchOptions& o, std::vector<std::vector<std::uint32_t>>& failed) {
+    std::vector<std::vector<std::uint32_t>> small, rest;
+    double edges = 0, length = 0;
+    for (auto& l : loops) {
+        if (l.size() > upTo) {
+            rest.push_back(std::move(l));
+            continue;
+        }
+        for (std::size_t i = 0; i < l.size(); ++i) length += (local.pts[l[(i + 1) % l.size()]] - local.pts[l[i]]).norm();
+        edges += static_cast<double>(l.size());
+        // A loop through a vertex twice as its simple pieces, each closed on its own.
+        for (auto& piece : simpleLoops(l))
+            if (piece.size() >= 3) small.push_back(std::move(piece));
+    }
+    loops.clear();
+    if (small.empty()) {
+        loops = std::move(rest);
+        return;
+    }
+    // The obstacles hold spans: a copy of the faces, which the closing appends to.
+    const std::vector<Triangle> fixed = local.faces;
+    const std::vector<Eigen::Vector3f> up = faceNormals(local);
+    const PatchObstacles obstacles(local.pts, up, fixed, static_cast<float>(2.0 * length / edges));
+    LoopTriangulationOptions lo;
+    lo.minShape = o.minFaceShape;
+    lo.maxEdges = upTo;
+    const LoopClosingReport r = closeLoops(
+        local.pts, local.faces, small, [&obstacles](const Triangle& t) { return obstacles.cuts(t, false); }, lo);
+    for (std::size_t i : r.open)
+        if (!splitAcrossFlatGap(local, small[i], o.minFaceShape) && !fanFromCentre(local, small[i], o.minFaceShape)) {
+            failed.push_back(small[i]);
+            loops.push_back(std::move(small[i]));
+        }
+    for (auto& l : rest) loops.push_back(std::move(l));
+}
+
+// The patch faces on the edges of `loops`; whether there were any.
+bool dropPatchFacesBeside(Local& local, const std::vector<std::vector<std::uint32_t>>& loops) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+    for (const auto& l : loops)
+        for (std::size_t i = 0; i < l.size(); ++i)
+            edges.emplace_back(std::min(l[i], l[(i + 1) % l.size()]), std::max(l[i], l[(i + 1) % l.size()]));
+    std::sort(edges.begin(), edges.end());
+    std::size_t kept = local.collar;
+    for (std::size_t f = local.collar; f < local.faces.size(); ++f) {
+        const Triangle& t = local.faces[f];
+        bool beside = false;
+        for (int k = 0; k < 3 && !beside; ++k)
+            beside = std::binary_search(edges.begin(), edges.end(),
+                                        std::pair{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])});
+        if (!beside) local.faces[kept++] = t;
+    }
+    const bool dropped = kept < local.faces.size();
+    local.faces.resize(kept);
+    return dropped;
+}
+
+// closeSmallOnce; where a loop stays open, the patch faces beside it go and the larger gap is
+// closed instead (twice at most): a gap that only folded faces could close next to a thin
+// margin is often one whose neighbours, taken out, leave a loop that closes flat.
+void closeSmall(Local& local, std::vector<std::vector<std::uint32_t>>& loops, std::size_t upTo, const HolePatchOptions& o) {
+    std::vector<std::vector<std::uint32_t>> failed;
+    closeSmallOnce(local, loops, upTo, o, failed);
+    for (int grow = 0; grow < 2 && !failed.empty(); ++grow) {
+        if (!dropPatchFacesBeside(local, failed)) break;
+        loops = innerLoops(local);
+        failed.clear();
+        closeSmallOnce(local, loops, upTo, o, failed);
+    }
 }
 
 }  // namespace
@@ -423,9 +576,10 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     bool progressed = true;
     for (int round = 0; round < o.maxRounds && progressed && !loops.empty(); ++round) {
         ++out.rounds;
-        progressed = fillRound(local, loops, o, false) > 0;
+        progressed = fillRound(local, loops, o) > 0;
         if (!progressed) break;
         loops = innerLoops(local), current = true;
+        closeSmall(local, loops, o.closeGapsUpTo, o);
         // Fail fast: rounds that close a hole shrink what is left open. When the border still
         // open has grown to several times the hole's own, the patch is breaking up (couples
         // across a loop that bounds no disc: a long winding gap, a loop round a thin margin),
@@ -446,8 +600,7 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     }
     if (!current) loops = innerLoops(local);
     if (!loops.empty()) {
-        fillRound(local, loops, o, true);
-        loops = innerLoops(local);
+        closeSmall(local, loops, o.finalCloseUpTo, o);
     }
     out.leftOpen = loops.size();
 

@@ -14,7 +14,11 @@
 // to a sharp margin) is triangulated in the tangent planes of its own parts. What the rings
 // leave open (a gap of a non-convex or long thin hole, where couples cross outside or run
 // along the hole) is a smaller hole of the next round: coupled, triangulated and closed the
-// same way, the smallest by the assembly's minimum-area closing of gaps.
+// same way, the smallest without new points by loop triangulation (mesh/loop_triangulation.h:
+// the minimum-area patch of proper faces), or where no such patch fits (a loop round a thin
+// margin whose vertices are joined by edges elsewhere) by a fan to a new point at its centre,
+// after taking out the patch faces beside it. No face without area against its edges is ever
+// emitted (HolePatchOptions::minFaceShape).
 #pragma once
 
 #include <cstddef>
@@ -34,9 +38,12 @@ struct HolePatchOptions {
     std::size_t k = 12;              // neighbours per point for the rings
     float mu = 2.8f;                 // sphere of influence, in units of l (reconstruction's mu)
     float maxSectorDegrees = 150.f;  // as in reconstruction
-    std::size_t closeGapsUpTo = 12;  // gaps of at most this many edges: minimum-area closing
+    std::size_t closeGapsUpTo = 12;  // gaps of at most this many edges: loop triangulation after each round
     int maxRounds = 8;               // rounds of coupling and triangulation of what is left open
     std::size_t finalCloseUpTo = 400;  // after the rounds: minimum-area closing of gaps up to this
+    // No face is emitted whose twice area is below this times its longest edge squared (the
+    // rings' proposals and the closing alike: mesh/loop_triangulation.h).
+    double minFaceShape = 1e-3;
     // Fail fast: when after a round the border still open has more edges than this times the
     // hole's own, the hole is given up (left as it was, no patch; 0: never).
     double maxOpenGrowth = 3.0;

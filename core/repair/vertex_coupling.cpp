@@ -188,6 +188,17 @@ CouplingResult couplePoints(std::span<const Eigen::Vector3f> loop, const Couplin
     const PolygonTest polygon(std::move(poly), l);
     SphereRule rule(options.sphereRadius * l, 4 * m);
     for (const auto& p : loop) rule.add(p);
+    // Border edges longer than l (uneven borders: a mesh made elsewhere, edges collapsed beside
+    // edges split) hold the rule's points every l / 2 along them too: a candidate on or next to
+    // such an edge, half an edge from either end, is not kept. It would make a gap of three
+    // vertices without area against the edge, which no face can close.
+    for (std::size_t i = 0; i < m; ++i) {
+        const Eigen::Vector3f a = loop[i], b = loop[(i + 1) % m];
+        const float length = (b - a).norm();
+        if (!(length > l)) continue;
+        const int parts = static_cast<int>(std::ceil(length / (0.5f * l)));
+        for (int t = 1; t < parts; ++t) rule.add(a + (b - a) * (static_cast<float>(t) / static_cast<float>(parts)));
+    }
     // The loop's mean normal orients the border's normals (and gates them, couple_curve.h).
     const bool follow = options.curve.follow && normals.size() == m;
     std::vector<Eigen::Vector3f> smoothed;
