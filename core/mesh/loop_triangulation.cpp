@@ -78,7 +78,9 @@ LoopPatch triangulateLoop(std::span<const Eigen::Vector3f> points, std::span<con
     for (std::size_t i = 0; i < m; ++i) perimeter += (points[loop[(i + 1) % m]] - points[loop[i]]).cast<double>().norm();
     const double unit = static_cast<double>(m) * perimeter * perimeter;
     const double penalty = 2.0 * static_cast<double>(m) * unit;
-    const bool testObstacles = cuts && m <= o.obstacleTestUpTo;
+    // The obstacle test is the costly one: the patch is first chosen without it, and only when
+    // one of its m - 2 faces cuts an obstacle chosen again with every face tested.
+    bool testObstacles = false;
     auto folds = [&](std::size_t edge, const Eigen::Vector3d& n) {
         const Eigen::Vector3d& other = across[edge];
         return other.squaredNorm() > 0 && n.dot(other) < -0.5 * n.norm() * other.norm();  // more than 120 degrees
@@ -97,36 +99,48 @@ LoopPatch triangulateLoop(std::span<const Eigen::Vector3f> points, std::span<con
     };
     std::vector<double> cost(m * m, 0.0);
     std::vector<std::uint32_t> split(m * m, 0);
-    for (std::size_t len = 2; len < m; ++len)
-        for (std::size_t i = 0; i + len < m; ++i) {
-            const std::size_t j = i + len;
-            double best = kInfinite;
-            if (allowed[i * m + j])
-                for (std::size_t k = i + 1; k < j; ++k) {
-                    if (!allowed[i * m + k] || !allowed[k * m + j]) continue;
-                    const double sub = cost[i * m + k] + cost[k * m + j];
-                    if (!(sub < best)) continue;
-                    const double c = sub + weight(i, k, j);
-                    if (c < best) {
-                        best = c;
-                        split[i * m + j] = static_cast<std::uint32_t>(k);
+    // The dynamic programme over the loop's sub-chains i..j (cost: the least weight of a
+    // triangulation of the polygon i, i + 1, ..., j; split: its apex over the chord i-j).
+    auto solve = [&] {
+        for (std::size_t len = 2; len < m; ++len)
+            for (std::size_t i = 0; i + len < m; ++i) {
+                const std::size_t j = i + len;
+                double best = kInfinite;
+                if (allowed[i * m + j])
+                    for (std::size_t k = i + 1; k < j; ++k) {
+                        if (!allowed[i * m + k] || !allowed[k * m + j]) continue;
+                        const double sub = cost[i * m + k] + cost[k * m + j];
+                        if (!(sub < best)) continue;
+                        const double c = sub + weight(i, k, j);
+                        if (c < best) {
+                            best = c;
+                            split[i * m + j] = static_cast<std::uint32_t>(k);
+                        }
                     }
-                }
-            cost[i * m + j] = best;
+                cost[i * m + j] = best;
+            }
+        out.faces.clear();
+        if (!(cost[m - 1] < kInfinite)) return;
+        std::vector<std::pair<std::size_t, std::size_t>> stack{{0, m - 1}};
+        while (!stack.empty()) {
+            const auto [i, j] = stack.back();
+            stack.pop_back();
+            if (j < i + 2) continue;
+            const std::size_t k = split[i * m + j];
+            out.faces.push_back({loop[i], loop[k], loop[j]});  // runs the loop's half-edges
+            stack.emplace_back(i, k);
+            stack.emplace_back(k, j);
         }
-    if (!(cost[m - 1] < kInfinite)) return out;
+    };
+    solve();
+    if (out.faces.empty()) return out;
+    if (cuts && m <= o.obstacleTestUpTo &&
+        std::any_of(out.faces.begin(), out.faces.end(), [&](const Triangle& t) { return cuts(t); })) {
+        testObstacles = true;
+        solve();
+    }
     out.closed = true;
     out.penalized = cost[m - 1] >= penalty;
-    std::vector<std::pair<std::size_t, std::size_t>> stack{{0, m - 1}};
-    while (!stack.empty()) {
-        const auto [i, j] = stack.back();
-        stack.pop_back();
-        if (j < i + 2) continue;
-        const std::size_t k = split[i * m + j];
-        out.faces.push_back({loop[i], loop[k], loop[j]});  // runs the loop's half-edges
-        stack.emplace_back(i, k);
-        stack.emplace_back(k, j);
-    }
     return out;
 }
 
@@ -135,11 +149,17 @@ LoopClosingReport closeLoops(std::span<const Eigen::Vector3f> points, std::vecto
                              const LoopTriangulationOptions& o) {
     LoopClosingReport report;
     if (loops.empty()) return report;
-    // Half-edges of the faces, and undirected edges, for the fit of each patch.
+    // Half-edges of the faces, for the fit of each patch: only those that start at a loop
+    // vertex are ever looked up (diagonals, loop edges and patch faces join loop vertices).
+    std::vector<std::uint8_t> onLoop(points.size(), 0);
+    std::size_t loopVertices = 0;
+    for (const auto& l : loops)
+        for (std::uint32_t v : l) loopVertices += onLoop[v] ? 0 : 1, onLoop[v] = 1;
     std::unordered_map<std::uint64_t, std::uint32_t> halfEdge;
-    halfEdge.reserve(faces.size() * 3);
+    halfEdge.reserve(8 * loopVertices);
     for (std::uint32_t f = 0; f < faces.size(); ++f)
-        for (int k = 0; k < 3; ++k) halfEdge.emplace(key(faces[f][k], faces[f][(k + 1) % 3]), f);
+        for (int k = 0; k < 3; ++k)
+            if (onLoop[faces[f][k]]) halfEdge.emplace(key(faces[f][k], faces[f][(k + 1) % 3]), f);
     auto isEdge = [&](std::uint32_t a, std::uint32_t b) { return halfEdge.count(key(a, b)) || halfEdge.count(key(b, a)); };
     std::vector<Triangle> patchFaces;  // of the loop being closed, appended to `faces` when it all fits
     auto neighbour = [&](std::uint32_t a, std::uint32_t b) -> Eigen::Vector3f {

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <optional>
+
+#include <Eigen/Geometry>
 
 #include "base/error.h"
 #include "geometry/knn_index.h"
@@ -270,6 +273,7 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
     std::vector<Eigen::Vector3f> frames = surfaceNormal;
     std::vector<std::uint8_t> inPatch(local.pts.size(), 0);
     std::vector<std::uint8_t> flipped;  // new points whose frame faces away from the surroundings
+    bool anyNew = false;
     for (const auto& loop : loops) {
         std::vector<Eigen::Vector3f> pos;
         for (std::uint32_t v : loop) pos.push_back(local.pts[v]);
@@ -288,6 +292,7 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
             spacing.push_back(l);
         }
         if (c.newPoints.empty()) continue;
+        anyNew = true;
         // The side of the surroundings, for the obstacles: the loop's frames are turned like
         // the surface about it, the new points' like the loop's plane.
         Eigen::Vector3f side = Eigen::Vector3f::Zero();
@@ -315,6 +320,9 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
             spacing.push_back(l);
         }
     }
+    // No new points in any loop (small holes, and what later rounds leave): the rings and the
+    // assembly would only triangulate the border, which the closing does by least area.
+    if (!anyNew) return 0;
     for (std::size_t i = 0; i < patchPoints.size(); ++i) maxEdge[patchPoints[i]] = 3.f * spacing[i];
 
     TriangleAssembly assembly(local.pts, frames);
@@ -460,15 +468,38 @@ void closeSmallOnce(Local& local, std::vector<std::vector<std::uint32_t>>& loops
         loops = std::move(rest);
         return;
     }
-    // The obstacles hold spans: a copy of the faces, which the closing appends to.
-    const std::vector<Triangle> fixed = local.faces;
-    const std::vector<Eigen::Vector3f> up = faceNormals(local);
-    const PatchObstacles obstacles(local.pts, up, fixed, static_cast<float>(2.0 * length / edges));
+    // The obstacles, built when a patch first needs the test (loop triangulation asks only
+    // about the patch it chose): they hold spans, so over a copy of the faces, which the
+    // closing appends to.
+    std::vector<Triangle> fixed;
+    std::vector<Eigen::Vector3f> up;
+    std::optional<PatchObstacles> obstacles;
+    // Only faces near the loops can be cut by their patches: those whose box meets the loops'
+    // box grown by half the longest loop edge (as far as PatchObstacles looks).
+    Eigen::AlignedBox3f near;
+    float longestEdge = 0;
+    for (const auto& l : small)
+        for (std::size_t i = 0; i < l.size(); ++i) {
+            near.extend(local.pts[l[i]]);
+            longestEdge = std::max(longestEdge, (local.pts[l[(i + 1) % l.size()]] - local.pts[l[i]]).norm());
+        }
+    near.min().array() -= longestEdge, near.max().array() += longestEdge;
+    auto cuts = [&](const Triangle& t) {
+        if (!obstacles) {
+            for (const Triangle& f : local.faces) {
+                Eigen::AlignedBox3f box(local.pts[f[0]]);
+                box.extend(local.pts[f[1]]).extend(local.pts[f[2]]);
+                if (box.intersects(near)) fixed.push_back(f);
+            }
+            up = faceNormals(local);
+            obstacles.emplace(local.pts, up, fixed, static_cast<float>(2.0 * length / edges));
+        }
+        return obstacles->cuts(t, false);
+    };
     LoopTriangulationOptions lo;
     lo.minShape = o.minFaceShape;
     lo.maxEdges = upTo;
-    const LoopClosingReport r = closeLoops(
-        local.pts, local.faces, small, [&obstacles](const Triangle& t) { return obstacles.cuts(t, false); }, lo);
+    const LoopClosingReport r = closeLoops(local.pts, local.faces, small, cuts, lo);
     for (std::size_t i : r.open)
         if (!splitAcrossFlatGap(local, small[i], o.minFaceShape) && !fanFromCentre(local, small[i], o.minFaceShape)) {
             failed.push_back(small[i]);

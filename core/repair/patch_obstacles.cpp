@@ -162,14 +162,16 @@ bool PatchObstacles::cuts(const Triangle& t, bool sectorsChecked) const {
                     // Boxes apart (most faces in the cells near t): nothing to test.
                     if ((a.array() > boxHi_[f].array()).any() || (b.array() < boxLo_[f].array()).any()) continue;
                     const Triangle& u = faces_[f];
-                    // Apart in u's plane (both tests below look at t there or in space,
-                    // where an overlap projects to one): nothing to test.
-                    if (frame_[f].apart(points_[t[0]], points_[t[1]], points_[t[2]])) continue;
-                    // About a shared vertex the assembly's sector test has seen the overlap.
+                    // About a shared vertex the assembly's sector test has seen the overlap
+                    // (first: the cheapest test, and a proposal at the border shares one with
+                    // most faces near it).
                     if (sectorsChecked && (hasVertex(u, t[0]) || hasVertex(u, t[1]) || hasVertex(u, t[2]))) continue;
                     // The same three vertices: the face itself, which the assembly already
                     // refuses as a duplicate; not an obstacle to itself.
                     if (sorted3(u) == sorted3(t)) continue;
+                    // Apart in u's plane (both tests below look at t there or in space,
+                    // where an overlap projects to one): nothing to test.
+                    if (frame_[f].apart(points_[t[0]], points_[t[1]], points_[t[2]])) continue;
                     const std::array<Eigen::Vector3d, 3> pu{points_[u[0]].cast<double>(), points_[u[1]].cast<double>(),
                                                             points_[u[2]].cast<double>()};
                     if (facesIntersect(t, pt, u, pu) || overlapsAlong(t, pt, up, u, pu)) return true;

@@ -41,6 +41,7 @@
 #include "repair/fill_holes.h"
 #include "repair/hole_detection.h"
 #include "repair/self_intersection.h"
+#include "synthetic/punched_holes.h"
 #include "synthetic/stone_tool.h"
 #ifdef LITHOSCAN_WITH_CGAL
 #include "bench_hole_filling_cgal_support.h"
@@ -59,6 +60,12 @@ struct Case {
     std::size_t holes;
     std::size_t newPoints;  // aimed at (the paper's for Table 2 rows)
     double paperSeconds;    // 0: not a Table 2 row
+    // Punched rows (issue 17): `holes` holes of 1-150 faces with ragged borders punched into the
+    // tool's mesh at edge length `edge` (synthetic/punched_holes.h), re-triangulated unevenly
+    // first when `uneven` (a mesh made elsewhere); `points` and `newPoints` are then unused.
+    bool punched = false;
+    double edge = 0;
+    bool uneven = false;
 };
 
 struct Prepared {
@@ -77,7 +84,29 @@ Eigen::Vector3f faceNormal(const IndexedMesh& m, std::size_t f) {
     return (m.vertices.position(t[1]) - a).cross(m.vertices.position(t[2]) - a).normalized();
 }
 
+Prepared preparePunched(const Case& c) {
+    Prepared p;
+    p.c = &c;
+    synth::ToolOptions o;
+    o.type = c.type;
+    o.length = c.length;
+    o.seed = 1;
+    o.targetEdge = c.edge;
+    o.maxFaces = 100000000;
+    p.truth = synth::makeStoneTool(o).mesh;
+    if (c.uneven) p.truth = synth::makeIrregular(p.truth);
+    synth::PunchOptions po;
+    po.holes = c.holes;
+    po.seed = 5;
+    synth::PunchedMesh punched = synth::punchHoles(p.truth, po);
+    p.cut = std::move(punched.mesh);
+    p.holes = findHoles(p.cut).size();
+    p.faces = p.cut.triangles.size();
+    return p;
+}
+
 Prepared prepare(const Case& c) {
+    if (c.punched) return preparePunched(c);
     Prepared p;
     p.c = &c;
     synth::ToolOptions o;
@@ -123,6 +152,7 @@ struct Figures {
     double seconds = 0;
     std::size_t holes = 0, filled = 0, newPoints = 0, newTriangles = 0;
     std::size_t boundaryLoops = 0, nonManifold = 0, inconsistent = 0, selfIntersections = 0, wrong = 0;
+    std::size_t degenerate = 0;  // new faces without area (mesh_stats' test)
     double p95 = 0, max = 0;
 };
 
@@ -140,6 +170,7 @@ void measureResult(const IndexedMesh& truth, const IndexedMesh& result, Figures&
             patch.triangles.push_back(result.triangles[i]);
         }
     f.selfIntersections = findSelfIntersections(result, added).pairs;
+    f.degenerate = computeMeshStats(patch).degenerateFaces;
     // Only the patch's own vertices: the others lie on the ground truth.
     std::vector<std::uint8_t> used(patch.vertices.size(), 0);
     for (const Triangle& t : patch.triangles)
@@ -215,6 +246,8 @@ std::string topo(const Figures& f) { return format("%zu/%zu/%zu", f.boundaryLoop
 
 std::string dist(const Figures& f) { return format("%.3f / %.3f", f.p95, f.max); }
 
+std::string closedDeg(const Figures& f) { return format("%zu/%zu", f.filled, f.degenerate); }
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -247,15 +280,23 @@ int main(int argc, char** argv) {
         {"Fig. 9 pot fragment", synth::ToolType::PotFragment, 91, 642576, 30, 42190, 83.4},
         {"Fig. 10 knife", synth::ToolType::Knife, 118, 100197, 4, 932, 2.0},
         {"Fig. 12 scraper", synth::ToolType::Scraper, 63, 235991, 5, 1546, 9.66},
+        // Issue 17: meshes made elsewhere (uneven), 50-150 punched holes, several resolutions.
+        {"punched knife 1.5 mm, uneven", synth::ToolType::Knife, 90, 0, 106, 0, 0, true, 1.5, true},
+        {"punched arrowhead 0.8 mm, uneven", synth::ToolType::Arrowhead, 47, 0, 120, 0, 0, true, 0.8, true},
+        {"punched hand axe 0.5 mm, uneven", synth::ToolType::Handaxe, 60, 0, 150, 0, 0, true, 0.5, true},
+        {"punched scraper 0.3 mm", synth::ToolType::Scraper, 63, 0, 100, 0, 0, true, 0.3, false},
+        {"punched pot fragment 0.25 mm, uneven", synth::ToolType::PotFragment, 91, 0, 80, 0, 0, true, 0.25, true},
+        {"punched chopper 0.4 mm, uneven", synth::ToolType::Chopper, 121, 0, 130, 0, 0, true, 0.4, true},
     };
     Table t("Hole filling: Lithoscan (vertex coupling) against CGAL triangulate_refine_and_fair_hole",
             {{"mesh", true}, {"vertices"}, {"holes ours/CGAL"}, {"new pts (ours)"}, {"ours s"}, {"ours+fair s"}, {"CGAL s"},
              {"ours/CGAL"}, {"ours+fair/CGAL"}, {"new pts (CGAL)"}, {"si ours"}, {"si ours+fair"}, {"si CGAL"},
              {"open/nm/inc ours"}, {"open/nm/inc ours+fair"}, {"open/nm/inc CGAL"}, {"p95/max mm ours"},
-             {"p95/max mm ours+fair"}, {"p95/max mm CGAL"}, {"paper s"}, {"ours+fair/paper"}});
+             {"p95/max mm ours+fair"}, {"p95/max mm CGAL"}, {"closed/deg ours"}, {"closed/deg CGAL"}, {"paper s"},
+             {"ours+fair/paper"}});
     const auto to = std::chrono::seconds(timeout);
     for (const Case& c : cases) {
-        if (quick && c.points > 200000) continue;
+        if (quick && (c.points > 200000 || (c.punched && c.edge < 0.3))) continue;
         if (!only.empty() && std::none_of(only.begin(), only.end(), [&](const std::string& w) { return c.label.find(w) != std::string::npos; }))
             continue;
         const Prepared p = prepare(c);
@@ -282,7 +323,7 @@ int main(int argc, char** argv) {
             continue;
         }
         std::string holes = withThousands(ours.figures.holes) + " / -", cgalS = "-", ratio = "-", ratioFair = "-",
-                    cgalPts = "-", cgalSi = "-", cgalTopo = "-", cgalDist = "-";
+                    cgalPts = "-", cgalSi = "-", cgalTopo = "-", cgalDist = "-", cgalClosed = "-";
 #ifdef LITHOSCAN_WITH_CGAL
         if (cgal) {
             const auto& r = theirs;
@@ -295,6 +336,7 @@ int main(int argc, char** argv) {
                 cgalSi = withThousands(r.figures.selfIntersections);
                 cgalTopo = topo(r.figures);
                 cgalDist = dist(r.figures);
+                cgalClosed = closedDeg(r.figures);
             } else {
                 cgalS = r.outcome == ChildOutcome::TimedOut ? "> " + std::to_string(timeout) : "failed";
             }
@@ -304,7 +346,7 @@ int main(int argc, char** argv) {
                                seconds(fair.figures.seconds), cgalS, ratio, ratioFair, cgalPts,
                                withThousands(ours.figures.selfIntersections), withThousands(fair.figures.selfIntersections),
                                cgalSi, topo(ours.figures), topo(fair.figures), cgalTopo, dist(ours.figures),
-                               dist(fair.figures), cgalDist});
+                               dist(fair.figures), cgalDist, closedDeg(ours.figures), cgalClosed});
         if (c.paperSeconds > 0) {
             row.push_back(format("%.2f", c.paperSeconds));
             row.push_back(format("%.4f", fair.figures.seconds / c.paperSeconds));
