@@ -134,8 +134,11 @@ LoopPatch triangulateLoop(std::span<const Eigen::Vector3f> points, std::span<con
     };
     solve();
     if (out.faces.empty()) return out;
-    if (cuts && m <= o.obstacleTestUpTo &&
-        std::any_of(out.faces.begin(), out.faces.end(), [&](const Triangle& t) { return cuts(t); })) {
+    if (cuts && std::any_of(out.faces.begin(), out.faces.end(), [&](const Triangle& t) { return cuts(t); })) {
+        if (m > o.obstacleResolveUpTo) {
+            out.closed = out.penalized = true;
+            return out;
+        }
         testObstacles = true;
         solve();
     }

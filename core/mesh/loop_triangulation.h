@@ -35,7 +35,10 @@ struct LoopTriangulationOptions {
     // face). mesh_stats' degenerate test is 1e-9; this keeps a margin of six orders.
     double minShape = 1e-3;
     std::size_t maxEdges = 400;          // longer loops are left open
-    std::size_t obstacleTestUpTo = 40;   // `cuts` is asked for loops up to this (m^3 / 6 faces)
+    // `cuts` is asked about the m - 2 faces of the patch chosen by area; only when one cuts, and
+    // the loop has at most this many edges, the patch is chosen again with every candidate
+    // face tested (m^3 / 6 of them).
+    std::size_t obstacleResolveUpTo = 12;
 };
 
 // Whether a face of the patch cuts what must not be cut (hole filling: the faces about the

@@ -23,7 +23,10 @@ namespace {
 // another connected part of the surface than a (an island is cut off from what surrounds the
 // hole; a small hole on the top face is not an island of the unscanned underside's hole,
 // though it may project inside it).
-std::vector<std::uint8_t> nestedLoops(const IndexedMesh& mesh, const std::vector<Hole>& holes,
+// An island faces the way the surface about its hole does: a loop whose surroundings face the
+// other way (a hole on the far side of a thin blade, which projects inside a hole on the near
+// side) is no island, and needs no look at the whole mesh's parts.
+std::vector<std::uint8_t> nestedLoops(const IndexedMesh& mesh, const VertexFaces& around, const std::vector<Hole>& holes,
                                       const std::vector<std::uint8_t>& skip) {
     const std::size_t n = holes.size();
     std::vector<std::uint8_t> nested(n, 0);
@@ -31,6 +34,14 @@ std::vector<std::uint8_t> nestedLoops(const IndexedMesh& mesh, const std::vector
     std::vector<Eigen::AlignedBox3f> box(n);
     for (std::size_t i = 0; i < n; ++i)
         for (std::uint32_t v : holes[i].loop) box[i].extend(mesh.vertices.position(v));
+    std::vector<Eigen::Vector3f> facing(n, Eigen::Vector3f::Zero());  // area-weighted, of the faces at the border
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t v : holes[i].loop)
+            for (std::uint32_t f : around.of(v)) {
+                const Triangle& t = mesh.triangles[f];
+                const Eigen::Vector3f p = mesh.vertices.position(t[0]);
+                facing[i] += (mesh.vertices.position(t[1]) - p).cross(mesh.vertices.position(t[2]) - p);
+            }
     for (std::size_t a = 0; a < n; ++a) {
         std::vector<Eigen::Vector3f> pos;
         std::vector<Eigen::Vector2f> poly;
@@ -39,7 +50,7 @@ std::vector<std::uint8_t> nestedLoops(const IndexedMesh& mesh, const std::vector
             // A loop inside another on a curved face may stand above its box: half a diameter of slack.
             const Eigen::AlignedBox3f reach(box[a].min() - Eigen::Vector3f::Constant(0.5f * float(holes[a].diameter)),
                                             box[a].max() + Eigen::Vector3f::Constant(0.5f * float(holes[a].diameter)));
-            if (a == b || skip[a] || skip[b] || !reach.contains(box[b])) continue;
+            if (a == b || skip[a] || skip[b] || !reach.contains(box[b]) || facing[a].dot(facing[b]) <= 0) continue;
             if (poly.empty()) {
                 for (std::uint32_t v : holes[a].loop) pos.push_back(mesh.vertices.position(v));
                 plane = fitPlane(pos);
@@ -129,7 +140,7 @@ HoleFillingReport fillHoles(IndexedMesh& mesh, const HoleFillingOptions& options
     for (const auto& [a, b] : bands) inBand[a] = inBand[b] = 1;
     std::vector<std::uint8_t> skipNested = large;
     for (std::size_t i = 0; i < holes.size(); ++i) skipNested[i] |= inBand[i];
-    const std::vector<std::uint8_t> nested = nestedLoops(mesh, holes, skipNested);
+    const std::vector<std::uint8_t> nested = nestedLoops(mesh, around, holes, skipNested);
     for (std::size_t i = 0; i < holes.size(); ++i) {
         if (large[i]) ++report.holesTooLarge;
         else if (inBand[i]) ++report.bandLoops;

@@ -76,7 +76,9 @@ std::vector<std::vector<std::uint32_t>> innerLoops(const Local& local) {
     for (std::size_t i = 0; i < local.pts.size(); ++i) m.vertices.setPosition(i, local.pts[i]);
     m.triangles = local.faces;
     std::vector<std::vector<std::uint32_t>> loops;
-    for (Hole& h : findHoles(m)) {
+    // The whole table of this small mesh (the border pass of borderVertexFaces, which findHoles
+    // would make, is for large meshes with few border vertices).
+    for (Hole& h : findHoles(m, vertexFaces(m))) {
         if (std::all_of(h.loop.begin(), h.loop.end(), [&](std::uint32_t v) { return local.fillable[v] != 0; }))
             loops.push_back(std::move(h.loop));
     }
@@ -474,8 +476,10 @@ void closeSmallOnce(Local& local, std::vector<std::vector<std::uint32_t>>& loops
     std::vector<Triangle> fixed;
     std::vector<Eigen::Vector3f> up;
     std::optional<PatchObstacles> obstacles;
-    // Only faces near the loops can be cut by their patches: those whose box meets the loops'
-    // box grown by half the longest loop edge (as far as PatchObstacles looks).
+    // The faces about the hole and the patch's so far are the obstacles, and only those near
+    // the loops can be cut: whose box meets the loops' box grown by the longest loop edge
+    // (PatchObstacles looks half of it farther). Over the mesh's faces alone: 15 intersecting
+    // pairs instead of 10 on the bench's punched hand axe, for 8 % fewer instructions.
     Eigen::AlignedBox3f near;
     float longestEdge = 0;
     for (const auto& l : small)
@@ -485,6 +489,9 @@ void closeSmallOnce(Local& local, std::vector<std::vector<std::uint32_t>>& loops
         }
     near.min().array() -= longestEdge, near.max().array() += longestEdge;
     auto cuts = [&](const Triangle& t) {
+        // A face among new points only lies a sphere radius off the mesh's faces at least: what
+        // the closing could fold onto a spike shares the spike's tip or an edge by its side.
+        if (local.global[t[0]] == kNone && local.global[t[1]] == kNone && local.global[t[2]] == kNone) return false;
         if (!obstacles) {
             for (const Triangle& f : local.faces) {
                 Eigen::AlignedBox3f box(local.pts[f[0]]);
