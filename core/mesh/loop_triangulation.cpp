@@ -134,7 +134,8 @@ LoopPatch triangulateLoop(std::span<const Eigen::Vector3f> points, std::span<con
     };
     solve();
     if (out.faces.empty()) return out;
-    if (cuts && std::any_of(out.faces.begin(), out.faces.end(), [&](const Triangle& t) { return cuts(t); })) {
+    // A loop of three has one patch, whatever it cuts: not asked (not marked penalized either).
+    if (cuts && m > 3 && std::any_of(out.faces.begin(), out.faces.end(), [&](const Triangle& t) { return cuts(t); })) {
         if (m > o.obstacleResolveUpTo) {
             out.closed = out.penalized = true;
             return out;

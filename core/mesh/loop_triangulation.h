@@ -52,7 +52,8 @@ using LoopNeighbourNormal = std::function<Eigen::Vector3f(std::uint32_t, std::ui
 struct LoopPatch {
     std::vector<Triangle> faces;  // loop.size() - 2, running the loop's direction
     bool closed = false;          // false: no patch of proper faces exists
-    bool penalized = false;       // closed only with a fold or a face that cuts an obstacle
+    bool penalized = false;       // closed only with a fold or a face that cuts an obstacle (a loop of
+                                  // three, which has one patch, is not tested for obstacles)
 };
 
 // Step 1: one loop (vertex indices into `points`, in order; at least 3).
