@@ -14,6 +14,59 @@ constexpr double kInfinite = std::numeric_limits<double>::infinity();
 
 std::uint64_t key(std::uint32_t a, std::uint32_t b) { return (static_cast<std::uint64_t>(a) << 32) | b; }
 
+// Half-edge keys to faces, open addressing with linear probing (a few hundred entries per call:
+// no allocation per entry, as a node-based map makes). Erased entries become tombstones.
+class HalfEdgeTable {
+public:
+    explicit HalfEdgeTable(std::size_t expected) {
+        std::size_t cap = 64;
+        while (cap < 2 * expected) cap *= 2;
+        key_.assign(cap, kEmpty);
+        value_.resize(cap);
+    }
+    void insert(std::uint64_t k, std::uint32_t v) {
+        if (2 * (used_ + 1) > key_.size()) grow();
+        std::size_t s = slot(k);
+        while (key_[s] != kEmpty && key_[s] != kDead && key_[s] != k) s = (s + 1) & (key_.size() - 1);
+        if (key_[s] == k) return;  // first face kept
+        if (key_[s] == kEmpty) ++used_;
+        key_[s] = k;
+        value_[s] = v;
+    }
+    const std::uint32_t* find(std::uint64_t k) const {
+        for (std::size_t s = slot(k);; s = (s + 1) & (key_.size() - 1)) {
+            if (key_[s] == kEmpty) return nullptr;
+            if (key_[s] == k) return &value_[s];
+        }
+    }
+    bool contains(std::uint64_t k) const { return find(k) != nullptr; }
+    void erase(std::uint64_t k) {
+        for (std::size_t s = slot(k);; s = (s + 1) & (key_.size() - 1)) {
+            if (key_[s] == kEmpty) return;
+            if (key_[s] == k) {
+                key_[s] = kDead;
+                return;
+            }
+        }
+    }
+
+private:
+    static constexpr std::uint64_t kEmpty = ~std::uint64_t{0}, kDead = ~std::uint64_t{0} - 1;
+    std::size_t slot(std::uint64_t k) const { return static_cast<std::size_t>((k * 0x9e3779b97f4a7c15ull) >> 32) & (key_.size() - 1); }
+    void grow() {
+        std::vector<std::uint64_t> keys(2 * key_.size(), kEmpty);
+        std::vector<std::uint32_t> values(keys.size());
+        keys.swap(key_);
+        values.swap(value_);
+        used_ = 0;
+        for (std::size_t i = 0; i < keys.size(); ++i)
+            if (keys[i] != kEmpty && keys[i] != kDead) insert(keys[i], values[i]);
+    }
+    std::vector<std::uint64_t> key_;
+    std::vector<std::uint32_t> value_;
+    std::size_t used_ = 0;  // slots not empty (tombstones included)
+};
+
 // Twice the area and the longest edge squared, in double.
 std::pair<double, double> shape(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
                                 Eigen::Vector3d* normal = nullptr) {
@@ -27,6 +80,12 @@ std::pair<double, double> shape(const Eigen::Vector3f& a, const Eigen::Vector3f&
 }  // namespace
 
 std::vector<std::vector<std::uint32_t>> simpleLoops(std::span<const std::uint32_t> walk) {
+    {  // Most loops visit every vertex once: no map.
+        std::vector<std::uint32_t> sorted(walk.begin(), walk.end());
+        std::sort(sorted.begin(), sorted.end());
+        if (std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end())
+            return {std::vector<std::uint32_t>(walk.begin(), walk.end())};
+    }
     // The innermost repeat cut out first, from a stack of the walk so far.
     std::vector<std::vector<std::uint32_t>> pieces;
     std::vector<std::uint32_t> stack;
@@ -159,18 +218,17 @@ LoopClosingReport closeLoops(std::span<const Eigen::Vector3f> points, std::vecto
     std::size_t loopVertices = 0;
     for (const auto& l : loops)
         for (std::uint32_t v : l) loopVertices += onLoop[v] ? 0 : 1, onLoop[v] = 1;
-    std::unordered_map<std::uint64_t, std::uint32_t> halfEdge;
-    halfEdge.reserve(8 * loopVertices);
+    HalfEdgeTable halfEdge(8 * loopVertices);
     for (std::uint32_t f = 0; f < faces.size(); ++f)
         for (int k = 0; k < 3; ++k)
-            if (onLoop[faces[f][k]]) halfEdge.emplace(key(faces[f][k], faces[f][(k + 1) % 3]), f);
-    auto isEdge = [&](std::uint32_t a, std::uint32_t b) { return halfEdge.count(key(a, b)) || halfEdge.count(key(b, a)); };
+            if (onLoop[faces[f][k]]) halfEdge.insert(key(faces[f][k], faces[f][(k + 1) % 3]), f);
+    auto isEdge = [&](std::uint32_t a, std::uint32_t b) { return halfEdge.contains(key(a, b)) || halfEdge.contains(key(b, a)); };
     std::vector<Triangle> patchFaces;  // of the loop being closed, appended to `faces` when it all fits
     auto neighbour = [&](std::uint32_t a, std::uint32_t b) -> Eigen::Vector3f {
         // The face beside a patch face that runs a -> b runs b -> a.
-        const auto it = halfEdge.find(key(b, a));
-        if (it == halfEdge.end()) return Eigen::Vector3f::Zero();
-        const Triangle& t = it->second < faces.size() ? faces[it->second] : patchFaces[it->second - faces.size()];
+        const std::uint32_t* f = halfEdge.find(key(b, a));
+        if (!f) return Eigen::Vector3f::Zero();
+        const Triangle& t = *f < faces.size() ? faces[*f] : patchFaces[*f - faces.size()];
         return (points[t[1]] - points[t[0]]).cross(points[t[2]] - points[t[0]]);
     };
     std::vector<std::uint32_t> loop;
@@ -186,8 +244,8 @@ LoopClosingReport closeLoops(std::span<const Eigen::Vector3f> points, std::vecto
         std::size_t forward = 0, backward = 0;
         for (std::size_t i = 0; i < loop.size(); ++i) {
             const std::uint32_t a = loop[i], b = loop[(i + 1) % loop.size()];
-            forward += halfEdge.count(key(b, a));
-            backward += halfEdge.count(key(a, b));
+            forward += halfEdge.contains(key(b, a)) ? 1 : 0;
+            backward += halfEdge.contains(key(a, b)) ? 1 : 0;
         }
         if (backward > forward) std::reverse(loop.begin(), loop.end());
         // A loop through a vertex twice is closed as its simple pieces (each a disc; the
@@ -201,13 +259,13 @@ LoopClosingReport closeLoops(std::span<const Eigen::Vector3f> points, std::vecto
             // The patch must fit: no half-edge twice (the loop's own edges are free in its direction).
             fits = patch.closed;
             for (const Triangle& t : patch.faces)
-                for (int k = 0; k < 3 && fits; ++k) fits = !halfEdge.count(key(t[k], t[(k + 1) % 3]));
+                for (int k = 0; k < 3 && fits; ++k) fits = !halfEdge.contains(key(t[k], t[(k + 1) % 3]));
             if (!fits) break;
             penalized = penalized || patch.penalized;
             for (const Triangle& t : patch.faces) {
                 const auto f = static_cast<std::uint32_t>(faces.size() + patchFaces.size());
                 patchFaces.push_back(t);
-                for (int k = 0; k < 3; ++k) halfEdge.emplace(key(t[k], t[(k + 1) % 3]), f);
+                for (int k = 0; k < 3; ++k) halfEdge.insert(key(t[k], t[(k + 1) % 3]), f);
             }
         }
         if (!fits) {

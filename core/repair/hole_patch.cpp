@@ -262,6 +262,47 @@ std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all, do
     return kept;
 }
 
+// The faces (loop[i], loop[i + 1], apex), turned to run against the faces beside the loop,
+// appended when every one is proper, none turns from the face beside it by more than
+// acos(minCos), and (with `normals`) each faces the way the surface does at its loop vertices.
+bool fanTo(Local& local, std::vector<std::uint32_t> loop, std::uint32_t apex, double minShape, float minCos,
+           const std::vector<Eigen::Vector3f>* normals = nullptr) {
+    const std::size_t m = loop.size();
+    if (m < 3) return false;
+    // The faces beside the loop, each loop edge's: the fan runs against them.
+    std::vector<std::int64_t> beside(m, -1);
+    std::size_t forward = 0, backward = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+        const std::uint32_t a = loop[i], b = loop[(i + 1) % m];
+        for (std::size_t f = 0; f < local.faces.size(); ++f) {
+            const Triangle& t = local.faces[f];
+            for (int k = 0; k < 3; ++k) {
+                if (t[k] == b && t[(k + 1) % 3] == a) ++forward, beside[i] = static_cast<std::int64_t>(f);
+                if (t[k] == a && t[(k + 1) % 3] == b) ++backward, beside[i] = static_cast<std::int64_t>(f);
+            }
+        }
+    }
+    if (backward > forward) {
+        std::reverse(loop.begin(), loop.end());
+        std::reverse(beside.begin(), beside.end() - 1);  // edge i now runs loop[i] -> loop[i + 1]
+    }
+    std::vector<Triangle> fan;
+    for (std::size_t i = 0; i < m; ++i) {
+        const Triangle t{loop[i], loop[(i + 1) % m], apex};
+        if (!properFace(local.pts, t, minShape)) return false;
+        const Eigen::Vector3f n = (local.pts[t[1]] - local.pts[t[0]]).cross(local.pts[t[2]] - local.pts[t[0]]);
+        if (beside[i] >= 0) {
+            const Triangle& u = local.faces[static_cast<std::size_t>(beside[i])];
+            const Eigen::Vector3f other = (local.pts[u[1]] - local.pts[u[0]]).cross(local.pts[u[2]] - local.pts[u[0]]);
+            if (n.dot(other) < minCos * n.norm() * other.norm()) return false;
+        }
+        if (normals && (n.dot((*normals)[t[0]]) <= 0.f || n.dot((*normals)[t[1]]) <= 0.f)) return false;
+        fan.push_back(t);
+    }
+    local.faces.insert(local.faces.end(), fan.begin(), fan.end());
+    return true;
+}
+
 // One round: couple and triangulate every loop (steps (2)-(6)); the gaps the rings leave are
 // closed afterwards (closeSmall). Returns the number of faces added.
 std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loops, const HolePatchOptions& o) {
@@ -276,6 +317,7 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
     std::vector<std::uint8_t> inPatch(local.pts.size(), 0);
     std::vector<std::uint8_t> flipped;  // new points whose frame faces away from the surroundings
     bool anyNew = false;
+    std::size_t newInRound = 0;
     for (const auto& loop : loops) {
         std::vector<Eigen::Vector3f> pos;
         for (std::uint32_t v : loop) pos.push_back(local.pts[v]);
@@ -295,6 +337,7 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
         }
         if (c.newPoints.empty()) continue;
         anyNew = true;
+        newInRound += c.newPoints.size();
         // The side of the surroundings, for the obstacles: the loop's frames are turned like
         // the surface about it, the new points' like the loop's plane.
         Eigen::Vector3f side = Eigen::Vector3f::Zero();
@@ -325,6 +368,12 @@ std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>
     // No new points in any loop (small holes, and what later rounds leave): the rings and the
     // assembly would only triangulate the border, which the closing does by least area.
     if (!anyNew) return 0;
+    // One loop with one new point (a small hole): its star, where it is a fair patch (no face
+    // turned over against the surface, none folding by more than 120 degrees), without the
+    // rings and the assembly.
+    if (loops.size() == 1 && newInRound == 1 &&
+        fanTo(local, loops[0], static_cast<std::uint32_t>(local.pts.size() - 1), o.minFaceShape, -0.5f, &surfaceNormal))
+        return loops[0].size();
     for (std::size_t i = 0; i < patchPoints.size(); ++i) maxEdge[patchPoints[i]] = 3.f * spacing[i];
 
     TriangleAssembly assembly(local.pts, frames);
@@ -398,52 +447,17 @@ bool splitAcrossFlatGap(Local& local, const std::vector<std::uint32_t>& loop, do
 
 // A loop no patch without new points closes (its vertices joined by edges elsewhere, so every
 // triangulation needs a diagonal that is an edge already): a new point at its centre and a fan
-// of faces to it, when every face is proper and none folds back onto the face beside it.
-bool fanFromCentre(Local& local, std::vector<std::uint32_t> loop, double minShape) {
-    const std::size_t m = loop.size();
-    if (m < 3) return false;
-    // The faces beside the loop, each loop edge's: the fan runs against them.
-    std::vector<std::int64_t> beside(m, -1);
-    std::size_t forward = 0, backward = 0;
-    for (std::size_t i = 0; i < m; ++i) {
-        const std::uint32_t a = loop[i], b = loop[(i + 1) % m];
-        for (std::size_t f = 0; f < local.faces.size(); ++f) {
-            const Triangle& t = local.faces[f];
-            for (int k = 0; k < 3; ++k) {
-                if (t[k] == b && t[(k + 1) % 3] == a) ++forward, beside[i] = static_cast<std::int64_t>(f);
-                if (t[k] == a && t[(k + 1) % 3] == b) ++backward, beside[i] = static_cast<std::int64_t>(f);
-            }
-        }
-    }
-    if (backward > forward) {
-        std::reverse(loop.begin(), loop.end());
-        std::reverse(beside.begin(), beside.end() - 1);  // edge i now runs loop[i] -> loop[i + 1]
-    }
+// of faces to it (fanTo), folding back by no more than 165 degrees: a thin blade's margin turns
+// the normal by up to that (an edge angle of 15), and a loop round it needs such faces.
+bool fanFromCentre(Local& local, const std::vector<std::uint32_t>& loop, double minShape) {
+    if (loop.size() < 3) return false;
     Eigen::Vector3f centre = Eigen::Vector3f::Zero();
     for (std::uint32_t v : loop) centre += local.pts[v];
-    centre /= static_cast<float>(m);
-    const auto c = static_cast<std::uint32_t>(local.pts.size());
-    local.add(centre, kNone, true);
-    std::vector<Triangle> fan;
-    for (std::size_t i = 0; i < m; ++i) {
-        const Triangle t{loop[i], loop[(i + 1) % m], c};
-        bool ok = properFace(local.pts, t, minShape);
-        if (ok && beside[i] >= 0) {
-            const Triangle& u = local.faces[static_cast<std::size_t>(beside[i])];
-            const Eigen::Vector3f n = (local.pts[t[1]] - local.pts[t[0]]).cross(local.pts[t[2]] - local.pts[t[0]]);
-            const Eigen::Vector3f other = (local.pts[u[1]] - local.pts[u[0]]).cross(local.pts[u[2]] - local.pts[u[0]]);
-            // No face folded back onto its neighbour: a thin blade's margin turns the normal by
-            // up to 165 degrees (an edge angle of 15), a loop round it needs such faces.
-            ok = n.dot(other) >= -0.966f * n.norm() * other.norm();
-        }
-        if (!ok) {
-            local.pts.pop_back(), local.global.pop_back(), local.fillable.pop_back();
-            return false;
-        }
-        fan.push_back(t);
-    }
-    local.faces.insert(local.faces.end(), fan.begin(), fan.end());
-    return true;
+    centre /= static_cast<float>(loop.size());
+    const auto c = local.add(centre, kNone, true);
+    if (fanTo(local, loop, c, minShape, -0.966f)) return true;
+    local.pts.pop_back(), local.global.pop_back(), local.fillable.pop_back();
+    return false;
 }
 
 // The loops of at most `upTo` edges closed without new points by loop triangulation
