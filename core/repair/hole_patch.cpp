@@ -70,20 +70,6 @@ bool sameTurn(const Triangle& a, const Triangle& b) {
     return true;
 }
 
-std::vector<std::vector<std::uint32_t>> innerLoops(const Local& local) {
-    IndexedMesh m;
-    m.vertices = PointCloud(local.pts.size());
-    for (std::size_t i = 0; i < local.pts.size(); ++i) m.vertices.setPosition(i, local.pts[i]);
-    m.triangles = local.faces;
-    std::vector<std::vector<std::uint32_t>> loops;
-    // The whole table of this small mesh (the border pass of borderVertexFaces, which findHoles
-    // would make, is for large meshes with few border vertices).
-    for (Hole& h : findHoles(m, vertexFaces(m))) {
-        if (std::all_of(h.loop.begin(), h.loop.end(), [&](std::uint32_t v) { return local.fillable[v] != 0; }))
-            loops.push_back(std::move(h.loop));
-    }
-    return loops;
-}
 
 // Area-weighted normals from the local faces; zero for a vertex without faces.
 std::vector<Eigen::Vector3f> faceNormals(const Local& local) {
@@ -186,6 +172,85 @@ struct Fans {
 bool hasVertex(const Triangle& t, std::uint32_t v) { return t[0] == v || t[1] == v || t[2] == v; }
 bool runs(const Triangle& t, std::uint32_t a, std::uint32_t b) {
     return (t[0] == a && t[1] == b) || (t[1] == a && t[2] == b) || (t[2] == a && t[0] == b);
+}
+
+// The border loops of the local mesh through patch vertices only (the hole's border and new
+// points; the collar's outer border is none), as findHoles walks them (hole_detection.h): each
+// step a -> b a half-edge no face runs while one runs b -> a, and where loops touch at a vertex
+// the walk turns about it through its faces, so each loop is one gap's border. From the faces
+// about each vertex of this small mesh, without a mesh copy or findHoles' border pass.
+std::vector<std::vector<std::uint32_t>> innerLoops(const Local& local) {
+    const std::size_t n = local.pts.size();
+    Fans fans;
+    fans.build(n, local.faces);
+    auto faceWith = [&](std::uint32_t a, std::uint32_t b) -> std::int64_t {  // the face that runs a -> b
+        for (std::uint32_t f : fans.of(a))
+            if (runs(local.faces[f], a, b)) return f;
+        return -1;
+    };
+    // Border half-edges (b, a) for a face's a -> b that no face runs back, at patch vertices a.
+    std::vector<std::uint64_t> border;
+    for (std::uint32_t a = 0; a < n; ++a) {
+        if (!local.fillable[a]) continue;
+        for (std::uint32_t f : fans.of(a)) {
+            const Triangle& t = local.faces[f];
+            std::uint32_t b = a;
+            for (int k = 0; k < 3; ++k)
+                if (t[k] == a) b = t[(k + 1) % 3];
+            if (b != a && faceWith(b, a) < 0) border.push_back((static_cast<std::uint64_t>(b) << 32) | a);
+        }
+    }
+    std::sort(border.begin(), border.end());
+    border.erase(std::unique(border.begin(), border.end()), border.end());
+    auto indexOf = [&](std::uint32_t a, std::uint32_t b) -> std::size_t {
+        const std::uint64_t k = (static_cast<std::uint64_t>(a) << 32) | b;
+        const auto it = std::lower_bound(border.begin(), border.end(), k);
+        return it != border.end() && *it == k ? static_cast<std::size_t>(it - border.begin()) : border.size();
+    };
+    // The border half-edge that follows p -> q: turn about q through its faces.
+    auto next = [&](std::uint32_t p, std::uint32_t q) -> std::int64_t {
+        std::int64_t f = faceWith(q, p);
+        const std::size_t guard = fans.of(q).size();
+        for (std::size_t step = 0; f >= 0 && step <= guard; ++step) {
+            const Triangle& t = local.faces[static_cast<std::size_t>(f)];
+            std::uint32_t x = 0;
+            for (int k = 0; k < 3; ++k)
+                if (t[k] == q) x = t[(k + 2) % 3];  // the face runs q -> p -> x
+            const std::int64_t g = faceWith(q, x);
+            if (g < 0) return indexOf(q, x) < border.size() ? std::int64_t(x) : -1;
+            f = g;
+        }
+        return -1;
+    };
+    std::vector<std::uint8_t> used(border.size(), 0);
+    std::vector<std::vector<std::uint32_t>> loops;
+    std::vector<std::uint32_t> loop;
+    for (std::size_t e = 0; e < border.size(); ++e) {
+        if (used[e]) continue;
+        const auto s0 = static_cast<std::uint32_t>(border[e] >> 32), s1 = static_cast<std::uint32_t>(border[e]);
+        loop.assign({s0});
+        used[e] = 1;
+        std::uint32_t p = s0, q = s1;
+        bool ok = true;
+        while (q != s0 && ok) {
+            if (loop.size() > border.size() || !local.fillable[q]) {
+                ok = false;
+                break;
+            }
+            loop.push_back(q);
+            const std::int64_t w = next(p, q);
+            const std::size_t i = w < 0 ? border.size() : indexOf(q, static_cast<std::uint32_t>(w));
+            if (i >= border.size() || used[i]) {
+                ok = false;
+                break;
+            }
+            used[i] = 1;
+            p = q;
+            q = static_cast<std::uint32_t>(w);
+        }
+        if (ok && loop.size() >= 3) loops.push_back(loop);
+    }
+    return loops;
 }
 
 // The faces of the assembly that are new, turned to agree with the existing faces they join,
