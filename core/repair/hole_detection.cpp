@@ -75,14 +75,23 @@ VertexFaces listFaces(const IndexedMesh& mesh, std::vector<std::uint32_t> vertic
         return static_cast<std::size_t>(std::lower_bound(vf.vertex.begin(), vf.vertex.end(), v) - vf.vertex.begin());
     };
     vf.start.assign(vf.vertex.size() + 1, 0);
-    std::vector<std::uint32_t> near;  // faces at a listed vertex, ascending
-    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-        const Triangle& t = mesh.triangles[f];
-        if ((flag[t[0]] | flag[t[1]] | flag[t[2]]) == 0) continue;
-        near.push_back(static_cast<std::uint32_t>(f));
-        for (std::uint32_t v : t)
+    // Faces at a listed vertex, ascending: found in parallel blocks of faces (the pass reads
+    // every face of the mesh; on a large mesh with small holes it is half of the serial part
+    // of hole filling), joined in order.
+    const std::size_t nf = mesh.triangles.size(), block = 65536;
+    std::vector<std::vector<std::uint32_t>> parts((nf + block - 1) / block);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts.size(), 1), [&](const auto& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b)
+            for (std::size_t f = b * block, end = std::min(nf, (b + 1) * block); f < end; ++f) {
+                const Triangle& t = mesh.triangles[f];
+                if ((flag[t[0]] | flag[t[1]] | flag[t[2]]) != 0) parts[b].push_back(static_cast<std::uint32_t>(f));
+            }
+    });
+    std::vector<std::uint32_t> near;
+    for (const auto& p : parts) near.insert(near.end(), p.begin(), p.end());
+    for (std::uint32_t f : near)
+        for (std::uint32_t v : mesh.triangles[f])
             if (flag[v]) ++vf.start[place(v) + 1];
-    }
     for (std::size_t i = 0; i < vf.vertex.size(); ++i) vf.start[i + 1] += vf.start[i];
     vf.face.resize(vf.start.back());
     std::vector<std::uint32_t> fill(vf.start.begin(), vf.start.end() - 1);
