@@ -63,6 +63,10 @@ void addReconstructCommand(CLI::App& root) {
                 {"points", r.inputPoints},
                 {"points_used", r.usedPoints},
                 {"duplicate_points", r.duplicatePoints},
+                {"outlier_points", r.outlierPoints},
+                {"points_on_no_triangle", r.pointsOnNoTriangle},
+                {"points_inserted", r.insertedPoints},
+                {"widened_rings", r.widenedRings},
                 {"triangles", r.triangles},
                 {"mean_spacing_mm", r.meanSpacing},
                 {"layers", {{"used", r.layersUsed},
@@ -81,6 +85,7 @@ void addReconstructCommand(CLI::App& root) {
                              {"rings", r.secondsRings},
                              {"assembly", r.secondsAssembly},
                              {"gaps", r.secondsGaps},
+                             {"insertion", r.secondsInsertion},
                              {"orientation", r.secondsOrientation},
                              {"total", r.secondsTotal}}},
                 {"topology", statsToJson(s)},
@@ -90,7 +95,9 @@ void addReconstructCommand(CLI::App& root) {
             return;
         }
         std::cout << "wrote " << opt->out << ": " << r.triangles << " triangles from " << r.usedPoints << " points"
-                  << (r.layersUsed ? " (two layers)" : "") << " in " << std::fixed << std::setprecision(2)
+                  << (r.layersUsed ? " (two layers)" : "")
+                  << (r.outlierPoints ? "; " + std::to_string(r.outlierPoints) + " outliers left out" : std::string())
+                  << " in " << std::fixed << std::setprecision(2)
                   << r.secondsTotal << " s; " << s.boundaryLoops << " open boundary loop"
                   << (s.boundaryLoops == 1 ? "" : "s") << ", " << s.nonManifoldEdges << " non-manifold edges";
         if (opt->fillHoles)

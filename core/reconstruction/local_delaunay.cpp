@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
@@ -65,37 +66,64 @@ void convexHull(std::vector<Mapped>& pts, std::vector<Mapped>& hull) {
 
 struct RingBuilder {
     std::vector<Mapped> pts, hull;
+    std::vector<Eigen::Vector2f> mapped;  // tangent-plane positions (not inverted), by pts' order
     std::vector<std::uint32_t> ring;
     std::vector<std::uint8_t> open;
+    std::vector<Neighbor> more;
+    std::size_t widened = 0;  // rings built again from a wider search (MoreCandidates)
 
+    // The ring of point i from its row of neighbours; where the row cannot prove it (an empty
+    // circle of the ring reaches past the row's farthest point), from all points within the
+    // reach that can.
     void build(std::size_t i, std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> normals,
-               const NeighborTable& knn, std::span<const float> spacing, const LocalDelaunayOptions& o) {
+               const NeighborTable& knn, std::span<const float> spacing, const LocalDelaunayOptions& o,
+               const MoreCandidates* moreCandidates) {
+        const float radius = o.mu * spacing[i];
+        const auto nb = knn.neighbors(i);
+        const auto d2 = knn.squaredDistances(i);
+        const float reach = fromCandidates(i, points, normals, spacing, o, radius, nb.size(),
+                                           [&](std::size_t j) { return std::pair{nb[j], d2[j]}; });
+        const float farthest2 = d2.empty() ? 0.f : d2.back();
+        if (!moreCandidates || reach * reach <= farthest2) return;
+        (*moreCandidates)(i, reach, more);
+        ++widened;
+        fromCandidates(i, points, normals, spacing, o, radius, more.size(),
+                       [&](std::size_t j) { return std::pair{more[j].index, more[j].squaredDistance}; });
+    }
+
+    // Builds the ring from candidates(j) = (index, squared distance), nearest first, and returns
+    // how far from p a point could still change it: twice the largest circumradius of a closed
+    // sector (a point farther than that lies in none of the ring's empty circles), or the sphere
+    // of influence where a sector is open (a point inside the sphere could close it); never more
+    // than the sphere's radius, outside of which no point counts.
+    template <class Candidate>
+    float fromCandidates(std::size_t i, std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> normals,
+                         std::span<const float> spacing, const LocalDelaunayOptions& o, float radius, std::size_t count,
+                         Candidate candidate) {
         ring.clear();
         open.clear();
         pts.clear();
+        mapped.clear();
         const Eigen::Vector3f p = points[i];
         Eigen::Vector3f u, v;
         tangentBasis(normals[i], u, v);
-        const float radius = o.mu * spacing[i];
         const float r2 = radius * radius;
         const float tiny2 = 1e-8f * spacing[i] * spacing[i];
         pts.push_back({0.f, 0.f, UINT32_MAX});
-        const auto nb = knn.neighbors(i);
-        const auto d2 = knn.squaredDistances(i);
-        for (std::size_t j = 0; j < nb.size(); ++j) {
-            if (d2[j] > r2) break;  // rows are sorted: the rest is outside the sphere of influence
-            if (d2[j] <= tiny2) continue;
-            const Eigen::Vector3f d = points[nb[j]] - p;
+        for (std::size_t j = 0; j < count; ++j) {
+            const auto [id, dist2] = candidate(j);
+            if (dist2 > r2) break;  // rows are sorted: the rest is outside the sphere of influence
+            if (dist2 <= tiny2) continue;
+            const Eigen::Vector3f d = points[id] - p;
             const float tx = d.dot(u), ty = d.dot(v);
             const float t2 = tx * tx + ty * ty;
             if (t2 <= tiny2) continue;  // straight along the normal: no direction in the plane
             // Rotation onto the plane: same direction as the projection, same distance to p.
-            const float scale = std::sqrt(d2[j] / t2);
+            const float scale = std::sqrt(dist2 / t2);
             const float mx = tx * scale, my = ty * scale;
-            const float m2 = d2[j];
-            pts.push_back({mx / m2, my / m2, nb[j]});
+            pts.push_back({mx / dist2, my / dist2, id});
         }
-        if (pts.size() < 3) return;
+        if (pts.size() < 3) return radius;
         convexHull(pts, hull);
         // Rotate the hull so that it starts after the origin if the origin is on it.
         auto originIt = std::find_if(hull.begin(), hull.end(), [](const Mapped& m) { return m.id == UINT32_MAX; });
@@ -106,7 +134,7 @@ struct RingBuilder {
         const std::size_t n = ring.size();
         if (n < 2) {
             ring.clear();
-            return;
+            return radius;
         }
         // Hull order is counter-clockwise about the origin. A sector is open when it wraps over
         // the origin (p on the border) or is wider than the limit; the width test uses the
@@ -114,6 +142,8 @@ struct RingBuilder {
         directions.clear();
         for (const Mapped& m : hull)
             if (m.id != UINT32_MAX) directions.emplace_back(m.x, m.y);
+        float reach2 = 0.f;
+        bool anyOpen = false;
         for (std::size_t h = 0; h < n; ++h) {
             const Eigen::Vector2f& a = directions[h];
             const Eigen::Vector2f& b = directions[(h + 1) % n];
@@ -124,8 +154,19 @@ struct RingBuilder {
                               (cosLimit < 0.f ? dot < 0.f && dot * dot > cosLimit2 * a.squaredNorm() * b.squaredNorm()
                                               : dot < cosLimit * std::sqrt(a.squaredNorm() * b.squaredNorm()));
             const bool wrapsOverOrigin = onBorder && h == n - 1;
-            open.push_back((wrapsOverOrigin || wide || n == 2) ? 1 : 0);
+            const bool isOpen = wrapsOverOrigin || wide || n == 2;
+            open.push_back(isOpen ? 1 : 0);
+            anyOpen = anyOpen || isOpen;
+            if (!isOpen) {
+                // The empty circle through p, a and b, in inverted coordinates: the circle
+                // through the origin maps to the line through a' and b', whose distance from the
+                // origin is |a' x b'| / |a' - b'|; the circle's diameter is its inverse.
+                const float chord2 = (a - b).squaredNorm();
+                const float diameter2 = chord2 / (cross * cross);
+                reach2 = std::max(reach2, diameter2);
+            }
         }
+        return anyOpen ? radius : std::min(radius, std::sqrt(reach2));
     }
     std::vector<Eigen::Vector2f> directions;
     float cosLimit = 0.f, cosLimit2 = 0.f;  // of the widest closed sector, and its square
@@ -135,7 +176,8 @@ struct RingBuilder {
 
 LocalRings computeLocalRings(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> normals,
                              const NeighborTable& knn, std::span<const float> spacing,
-                             const LocalDelaunayOptions& options, const Progress& progress) {
+                             const LocalDelaunayOptions& options, const Progress& progress,
+                             const MoreCandidates* moreCandidates, std::size_t* widened) {
     const std::size_t n = points.size();
     LocalRings rings;
     rings.offset.assign(n + 1, 0);
@@ -146,6 +188,7 @@ LocalRings computeLocalRings(std::span<const Eigen::Vector3f> points, std::span<
     const std::size_t blocks = (n + block - 1) / block;
     std::vector<std::vector<std::uint32_t>> blockRing(blocks);
     std::vector<std::vector<std::uint8_t>> blockOpen(blocks);
+    std::atomic<std::size_t> widenedTotal{0};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
         RingBuilder b;
         b.cosLimit = std::cos(options.maxSectorDegrees * std::numbers::pi_v<float> / 180.f);
@@ -158,13 +201,15 @@ LocalRings computeLocalRings(std::span<const Eigen::Vector3f> points, std::span<
             outRing.reserve((end - begin) * 7);
             outOpen.reserve((end - begin) * 7);
             for (std::size_t i = begin; i < end; ++i) {
-                b.build(i, points, normals, knn, spacing, options);
+                b.build(i, points, normals, knn, spacing, options, moreCandidates);
                 rings.offset[i + 1] = static_cast<std::uint32_t>(b.ring.size());
                 outRing.insert(outRing.end(), b.ring.begin(), b.ring.end());
                 outOpen.insert(outOpen.end(), b.open.begin(), b.open.end());
             }
         }
+        widenedTotal += b.widened;
     });
+    if (widened) *widened = widenedTotal;
     progress.throwIfCancelled();
     for (std::size_t i = 0; i < n; ++i) rings.offset[i + 1] += rings.offset[i];
     rings.neighbor.reserve(rings.offset[n]);

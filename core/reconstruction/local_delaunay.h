@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -51,11 +52,20 @@ struct LocalRings {
 // A deterministic orthonormal tangent basis (u, v) with u x v = n.
 void tangentBasis(const Eigen::Vector3f& n, Eigen::Vector3f& u, Eigen::Vector3f& v) noexcept;
 
+// Where k neighbours cannot prove a ring (one of its empty circles reaches past the farthest of
+// them, or a sector is open and the sphere of influence reaches past it), the ring is built
+// again from every point within `radius` of point i that this returns into `out`, nearest first,
+// in the same indices as the neighbour rows. On irregular samples (a Poisson process: close
+// pairs beside wide voids) a fixed k misses Delaunay neighbours of a third of the points; a
+// wider k for all would double the searches of the rest.
+using MoreCandidates = std::function<void(std::size_t i, float radius, std::vector<Neighbor>& out)>;
+
 // `points` are the samples, `normals` their (unsigned) normals, `knn` their k nearest
 // neighbours (rows as from KnnIndex::allNeighbors), `spacing` each point's local sample
 // spacing s.
 LocalRings computeLocalRings(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> normals,
                              const NeighborTable& knn, std::span<const float> spacing,
-                             const LocalDelaunayOptions& options, const Progress& progress = {});
+                             const LocalDelaunayOptions& options, const Progress& progress = {},
+                             const MoreCandidates* moreCandidates = nullptr, std::size_t* widened = nullptr);
 
 }  // namespace lithoscan

@@ -1,17 +1,20 @@
 // The reconstruction pipeline of reconstruction.h: neighbours, normals, layers, rings,
 // triangles, gap closing and orientation, with the time of each stage.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numeric>
 #include <optional>
 
+#include <Eigen/Eigenvalues>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "geometry/normals.h"
 #include "geometry/spatial_order.h"
 #include "mesh/orientation.h"
+#include "reconstruction/point_insertion.h"
 #include "reconstruction/reconstruction.h"
 #include "reconstruction/triangle_assembly.h"
 
@@ -21,23 +24,109 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// Local spacing s of the sphere of influence: the nearest-neighbour distance averaged over the
-// point and its six nearest neighbours. The paper's s is p's own nearest distance; averaging
-// keeps a near-duplicate pair or a noisy point from shrinking the sphere to nothing.
+// Local spacing s of the sphere of influence, measured so that it means the same on any
+// sampling. The paper's s is p's nearest-neighbour distance, which on irregular samples says
+// little about the density: a Poisson process's nearest neighbours are 0.6 times as far as blue
+// noise's of the same density, with close pairs beside wide voids. The distance to the 8th
+// neighbour depends on the density alone (8 points in a disc of that radius) to within a few
+// percent on every sampling; divided by its ratio to the nearest distance in blue noise (1.8,
+// measured on the scanner's samples) it is the spacing a scan of that density would have, and
+// averaged over the point and its six nearest it is steady against noise and clumps.
+constexpr std::size_t kSpacingRank = 8;
+constexpr float kRankOverNearest = 1.95f;
+
+// Each point's spacing from its rank distance alone.
+std::vector<float> rankSpacing(const NeighborTable& t) {
+    const std::size_t n = t.pointCount();
+    std::vector<float> dr(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const auto d2 = t.squaredDistances(i);
+            dr[i] = d2.empty() ? 0.f : std::sqrt(d2[std::min(kSpacingRank, d2.size()) - 1]) / kRankOverNearest;
+        }
+    });
+    return dr;
+}
+
+double meanRankSpacing(const NeighborTable& t) {
+    const std::vector<float> dr = rankSpacing(t);
+    double sum = 0;
+    for (float d : dr) sum += d;
+    return dr.empty() ? 0.0 : sum / static_cast<double>(dr.size());
+}
+
 std::vector<float> localSpacing(const NeighborTable& t) {
     const std::size_t n = t.pointCount();
-    std::vector<float> d1(n), s(n);
-    for (std::size_t i = 0; i < n; ++i) d1[i] = std::sqrt(t.squaredDistances(i)[0]);
+    const std::vector<float> dr = rankSpacing(t);
+    std::vector<float> s(n);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
             const auto nb = t.neighbors(i);
             const std::size_t m = std::min<std::size_t>(6, nb.size());
-            float sum = d1[i];
-            for (std::size_t j = 0; j < m; ++j) sum += d1[nb[j]];
+            float sum = dr[i];
+            for (std::size_t j = 0; j < m; ++j) sum += dr[nb[j]];
             s[i] = sum / static_cast<float>(m + 1);
         }
     });
     return s;
+}
+
+// Whether point i lies off the surface its neighbours sample: a stray reflection or dust on the
+// glass, whose sphere of influence would reach across the tool. Its rank spacing is well above
+// its eight nearest neighbours' median m (a point at the border of a scanned region has about
+// 1.4 times its inner neighbours'; a density that changes 10:1 changes over many spacings), and
+// it stands more than `factor` times m off the plane of those neighbours (a point at a blade's
+// margin lies within about one spacing of theirs).
+bool isOutlier(std::uint32_t i, std::span<const Eigen::Vector3f> pts, std::span<const float> rank,
+               const NeighborTable& t, float factor) {
+    if (!(factor > 0.f)) return false;
+    const auto nb = t.neighbors(i);
+    std::array<float, 8> r{};
+    const std::size_t m = std::min<std::size_t>(r.size(), nb.size());
+    if (m < 3) return false;
+    for (std::size_t j = 0; j < m; ++j) r[j] = rank[nb[j]];
+    std::nth_element(r.begin(), r.begin() + m / 2, r.begin() + m);
+    const float median = r[m / 2];
+    if (!(rank[i] > 1.5f * median)) return false;
+    Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+    for (std::size_t j = 0; j < m; ++j) mean += pts[nb[j]];
+    mean /= static_cast<float>(m);
+    Eigen::Matrix3f c = Eigen::Matrix3f::Zero();
+    for (std::size_t j = 0; j < m; ++j) {
+        const Eigen::Vector3f d = pts[nb[j]] - mean;
+        c += d * d.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig(c);
+    const Eigen::Vector3f normal = eig.eigenvectors().col(0);
+    return std::abs((pts[i] - mean).dot(normal)) > factor * median;
+}
+
+// Islands: components of a few faces beside a surface a hundred times as large, which the
+// assembly's rounds leave where a sharp margin's two layers meet (four faces of samples that
+// agree among themselves and with no one else). Their points are put into the surface after.
+// Returns how many faces went.
+std::size_t dropIslands(std::vector<Triangle>& faces, std::size_t vertices) {
+    constexpr std::size_t kIslandFaces = 20, kLargerBy = 100;
+    std::vector<std::uint32_t> parent(vertices);
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](std::uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    for (const Triangle& t : faces) {
+        const std::uint32_t r = find(t[0]);
+        for (int k = 1; k < 3; ++k) {
+            const std::uint32_t q = find(t[k]);
+            if (q != r) parent[q] = r;
+        }
+    }
+    std::vector<std::uint32_t> count(vertices, 0);
+    std::uint32_t largest = 0;
+    for (const Triangle& t : faces) largest = std::max(largest, ++count[find(t[0])]);
+    if (largest < kIslandFaces * kLargerBy) return 0;
+    const std::size_t before = faces.size();
+    std::erase_if(faces, [&](const Triangle& t) { return count[find(t[0])] < kIslandFaces; });
+    return before - faces.size();
 }
 
 // The frame of a border point that both layers share. Its faces of the first layer and the
@@ -110,6 +199,10 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     std::optional<KnnIndex> index(std::move(built.first));
     NeighborTable knn = std::move(built.second);
     const float tolerance = o.duplicateTolerance * static_cast<float>(meanSpacing(knn));
+    // Outliers: a point whose rank spacing is several times its neighbours' lies off the
+    // surface they sample (a stray reflection, dust on the glass). Its sphere of influence would
+    // reach across the tool, so it is left out of the mesh like a duplicate.
+    const std::vector<float> rank = rankSpacing(knn);
     std::vector<std::uint32_t> kept;
     kept.reserve(input.size());
     for (std::uint32_t i = 0; i < input.size(); ++i) {
@@ -118,11 +211,16 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         const auto d2 = knn.squaredDistances(i);
         for (std::size_t j = 0; j < nb.size() && d2[j] <= tolerance * tolerance; ++j)
             if (nb[j] < i) duplicate = true;
-        if (!duplicate) kept.push_back(i);
+        if (duplicate) {
+            ++report.duplicatePoints;
+        } else if (isOutlier(i, input, rank, knn, o.outlierFactor)) {
+            ++report.outlierPoints;
+        } else {
+            kept.push_back(i);
+        }
     }
-    report.duplicatePoints = input.size() - kept.size();
     std::vector<Eigen::Vector3f> pts;
-    if (report.duplicatePoints > 0) {
+    if (kept.size() != input.size()) {
         // Rare (scanners' overlaps are merged before this): search again without them.
         pts.resize(kept.size());
         for (std::size_t i = 0; i < kept.size(); ++i) pts[i] = input[kept[i]];
@@ -131,7 +229,7 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     } else {
         pts = std::move(input);
     }
-    report.meanSpacing = meanSpacing(knn);
+    report.meanSpacing = meanRankSpacing(knn);
     report.usedPoints = pts.size();
     const std::size_t n = pts.size();
     if (n < 3) throw InvalidArgument("reconstruction needs at least 3 distinct points");
@@ -158,7 +256,9 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     report.secondsLayers = since(t);
 
     TriangleAssembly assembly(pts, std::vector<Eigen::Vector3f>(n, Eigen::Vector3f::UnitZ()));
+    assembly.setNarrowGapLimit(o.closeNarrowLoopsUpTo);
     std::vector<float> maxEdge(n, 0.f);
+    std::vector<float> spacingOf(n, 0.f);  // each point's local spacing, from its last pass
     const LocalDelaunayOptions ringOptions{.mu = o.mu, .maxSectorDegrees = o.maxSectorDegrees};
     std::vector<std::uint8_t> shared;
     std::vector<Eigen::Vector3f> firstNormal;  // layer-0 normals of the shared border points
@@ -166,6 +266,7 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         auto tr = Clock::now();
         for (std::size_t i = 0; i < subset.size(); ++i) {
             const std::uint32_t g = subset[i];
+            spacingOf[g] = pass.spacing[i];
             if (!shared.empty() && shared[g]) {
                 assembly.setFrameNormal(g, borderFrame(firstNormal[g], pass.normals[i], split.thicknessAxis));
             } else {
@@ -173,7 +274,27 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
                 maxEdge[g] = o.mu * pass.spacing[i];
             }
         }
-        const LocalRings rings = computeLocalRings(pass.points, pass.normals, pass.knn, pass.spacing, ringOptions, p);
+        // Wider searches for the rings that k neighbours cannot prove, among the pass's points.
+        std::vector<std::uint32_t> localOf;
+        if (subset.size() != n) {
+            localOf.assign(n, UINT32_MAX);
+            for (std::size_t i = 0; i < subset.size(); ++i) localOf[subset[i]] = static_cast<std::uint32_t>(i);
+        }
+        const MoreCandidates more = [&](std::size_t i, float radius, std::vector<Neighbor>& out) {
+            thread_local std::vector<Neighbor> found;
+            const std::uint32_t g = subset[i];
+            index->radius(pts[g], radius, found);
+            out.clear();
+            for (const Neighbor& f : found) {
+                if (f.index == g) continue;
+                const std::uint32_t local = localOf.empty() ? f.index : localOf[f.index];
+                if (local != UINT32_MAX) out.push_back({local, f.squaredDistance});
+            }
+        };
+        std::size_t widened = 0;
+        const LocalRings rings =
+            computeLocalRings(pass.points, pass.normals, pass.knn, pass.spacing, ringOptions, p, &more, &widened);
+        report.widenedRings += widened;
         std::vector<Eigen::Vector3f>().swap(pass.points);
         pass.knn = NeighborTable{};
         report.secondsRings += since(tr);
@@ -198,7 +319,6 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     if (!useLayers) {
         std::vector<std::uint32_t> all(n);
         std::iota(all.begin(), all.end(), 0u);
-        index.reset();
         Pass pass = timedPrepare(all, std::move(knn));
         progress.throwIfCancelled();
         runPass(all, std::move(pass), progress.sub(0.4, 0.85));
@@ -212,6 +332,11 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
                 progress.sub(0.2, 0.5));
         progress.throwIfCancelled();
         // Step 8: its border points join the other layer.
+        // Its small gaps are closed first: on irregular samples the rings of one layer leave
+        // thousands, and every point around one would join the other layer as a border point.
+        const auto tg = Clock::now();
+        report.closedGaps += assembly.closeSmallLoops(o.closeLoopsUpTo);
+        report.secondsGaps += since(tg);
         const std::vector<std::uint32_t> border = assembly.borderVertices();
         report.sharedBorderPoints = border.size();
         shared.assign(n, 0);
@@ -225,13 +350,12 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         std::sort(second.begin(), second.end());
         // Step 9: triangulate it and complete the surface.
         NeighborTable secondKnn = layerNeighbours(second, progress.sub(0.5, 0.55));
-        index.reset();
         knn = NeighborTable{};
         runPass(second, timedPrepare(second, std::move(secondKnn)), progress.sub(0.55, 0.85));
     }
     progress.throwIfCancelled();
     auto tc = Clock::now();
-    report.closedGaps = assembly.closeSmallLoops(o.closeLoopsUpTo, o.closeSeamLoopsUpTo, shared);
+    report.closedGaps += assembly.closeSmallLoops(o.closeLoopsUpTo, o.closeSeamLoopsUpTo, shared);
     report.secondsGaps += since(tc);
     report.byThree = assembly.counts().byThree;
     report.byTwo = assembly.counts().byTwo;
@@ -245,6 +369,16 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         throw InvalidArgument("reconstruction found no surface in " + std::to_string(n) +
                               " points: they are collinear, too few, or too unevenly spaced for mu = " +
                               std::to_string(o.mu));
+    // Every sample on the surface: islands go, and the points on no triangle are put in.
+    t = Clock::now();
+    report.islandFaces = dropIslands(faces, n);
+    const PointInsertionReport inserted = insertLeftOutPoints(pts, *index, spacingOf, faces);
+    index.reset();
+    report.insertedPoints = inserted.intoFaces + inserted.intoEdges;
+    report.pointsOnNoTriangle = inserted.tooFar + inserted.noRoom;
+    report.tooFar = inserted.tooFar;
+    report.noRoom = inserted.noRoom;
+    report.secondsInsertion = since(t);
     // The cloud's index of each used point.
     std::vector<std::uint32_t> original(kept.size());
     for (std::size_t j = 0; j < kept.size(); ++j) original[j] = order[kept[j]];
@@ -265,7 +399,7 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
 
     // Back to the cloud's own order: vertex i is point i (less the merged duplicates).
     IndexedMesh mesh;
-    if (report.duplicatePoints > 0) {
+    if (kept.size() != cloud.size()) {
         std::vector<std::uint32_t> sortedOriginal = original;
         std::sort(sortedOriginal.begin(), sortedOriginal.end());
         std::vector<std::uint32_t> compact(cloud.size(), UINT32_MAX);

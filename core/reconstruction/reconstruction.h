@@ -28,18 +28,23 @@ namespace lithoscan {
 enum class LayerMode { Automatic, On, Off };
 
 struct ReconstructionOptions {
-    std::size_t k = 12;          // neighbours searched per sample (step 1); candidates come from these
+    std::size_t k = 16;          // neighbours searched per sample (step 1); candidates come from these
     float mu = 2.8f;             // sphere of influence radius factor (the paper's m)
     LayerMode layers = LayerMode::Automatic;
     float maxSectorDegrees = 150.f;     // a wider angular gap between ring neighbours is a border
     std::size_t closeLoopsUpTo = 10;    // gaps of at most this many edges are closed (0: none)
+    std::size_t closeNarrowLoopsUpTo = 30;  // and narrow ones (strips one edge wide) up to this many
     std::size_t closeSeamLoopsUpTo = 120;  // the same for gaps along the seam of two layers
     float duplicateTolerance = 1e-3f;   // points closer than this times the spacing are merged
+    float outlierFactor = 3.f;  // a point this many neighbours' spacings off their plane is left out (0: none)
     LayerSlicingOptions slicing;
 };
 
 struct ReconstructionReport {
-    std::size_t inputPoints = 0, usedPoints = 0, duplicatePoints = 0;
+    std::size_t inputPoints = 0, usedPoints = 0, duplicatePoints = 0, outlierPoints = 0;
+    std::size_t insertedPoints = 0;  // left on no triangle by the assembly, then put in the face under them
+    std::size_t pointsOnNoTriangle = 0, tooFar = 0, noRoom = 0;
+    std::size_t islandFaces = 0;  // faces of tiny components beside the surface, removed
     std::size_t triangles = 0;
     bool layersUsed = false;
     std::size_t layerPoints[2] = {0, 0};
@@ -47,10 +52,11 @@ struct ReconstructionReport {
     float medianMarginAngleDegrees = 180.f;
     float sharpMarginFraction = 0.f;
     double meanSpacing = 0.0;
+    std::size_t widenedRings = 0;  // rings that k neighbours could not prove, built from a wider search
     std::size_t byThree = 0, byTwo = 0, byOne = 0, closedGaps = 0;
     std::size_t openGapsTooLong = 0, openGapsNotSimple = 0, openGapsNotFitting = 0;  // gaps left open
     double secondsNeighbours = 0, secondsNormals = 0, secondsLayers = 0, secondsRings = 0, secondsAssembly = 0,
-           secondsGaps = 0, secondsOrientation = 0, secondsTotal = 0;
+           secondsGaps = 0, secondsInsertion = 0, secondsOrientation = 0, secondsTotal = 0;
 };
 
 // Reconstructs a triangle mesh whose vertices are the cloud's points (duplicates merged); the

@@ -469,15 +469,23 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
     // larger gap is tried again.
     std::size_t closed = 0;
     constexpr int kRounds = 3;
+    bool finalRound = false;
     for (int round = 0; round < kRounds; ++round) {
         blockers_.clear();
-        lastRound_ = round + 1 == kRounds;
+        lastRound_ = finalRound || round + 1 == kRounds;
         counts_.loopsTooLong = counts_.loopsNotSimple = counts_.loopsNotFitting = 0;
         overlapping_.clear();
         closed += closeGaps(oriented.borderHalfEdges, maxEdges, seamMaxEdges, seam);
         keepEveryVertexInTheSurface(overlapping_);
         blockers_.insert(blockers_.end(), overlapping_.begin(), overlapping_.end());
-        if (blockers_.empty()) break;
+        if (blockers_.empty()) {
+            // Gaps that only a patch with faces turned over closes, where the faces in the way
+            // must stay (they hold a vertex in the surface): the last round closes them as it
+            // can, rather than leave them open.
+            if (lastRound_ || counts_.loopsNotFitting == 0) break;
+            finalRound = true;
+            continue;
+        }
         std::sort(blockers_.begin(), blockers_.end());
         blockers_.erase(std::unique(blockers_.begin(), blockers_.end()), blockers_.end());
         const std::vector<std::uint32_t> around = verticesOf(blockers_, oriented.borderHalfEdges);
@@ -618,7 +626,8 @@ std::size_t TriangleAssembly::closeGaps(const std::vector<std::pair<std::uint32_
             if (piece.size() < 3) continue;
             const bool onSeam =
                 !seam.empty() && std::any_of(piece.begin(), piece.end(), [&](std::uint32_t v) { return seam[v] != 0; });
-            if (piece.size() > (onSeam ? seamLimit : maxEdges)) {
+            if (piece.size() > (onSeam ? seamLimit : maxEdges) &&
+                (onSeam || piece.size() > narrowMaxEdges_ || !narrow(piece))) {
                 ++counts_.loopsTooLong;
                 continue;
             }
@@ -626,6 +635,25 @@ std::size_t TriangleAssembly::closeGaps(const std::vector<std::pair<std::uint32_
         }
     }
     return closed;
+}
+
+bool TriangleAssembly::narrow(const std::vector<std::uint32_t>& loop) const {
+    // Area over perimeter: half the width of a strip, a quarter of a round hole's diameter. A
+    // strip of triangles that the rings did not agree on is about one edge wide (0.5 edge
+    // lengths); the voids between random samples that no ring spans measure 0.75 to 1 (a
+    // million samples of each tool, 2026-12-21); a round hole of more than 12 edges, and any
+    // unscanned region long enough to be let through here, is above 1.
+    Eigen::Vector3d area = Eigen::Vector3d::Zero();
+    double perimeter = 0;
+    const Eigen::Vector3d o = points_[loop[0]].cast<double>();
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+        const Eigen::Vector3d a = points_[loop[i]].cast<double>() - o;
+        const Eigen::Vector3d b = points_[loop[(i + 1) % loop.size()]].cast<double>() - o;
+        area += 0.5 * a.cross(b);
+        perimeter += (b - a).norm();
+    }
+    const double meanEdge = perimeter / static_cast<double>(loop.size());
+    return area.norm() <= kNarrowWidth * meanEdge * perimeter;
 }
 
 bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {

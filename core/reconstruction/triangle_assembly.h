@@ -73,6 +73,13 @@ public:
     std::size_t closeSmallLoops(std::size_t maxEdges, std::size_t seamMaxEdges = 0,
                                 std::span<const std::uint8_t> seam = {});
 
+    // Gaps longer than closeSmallLoops' maxEdges, up to `edges`, are closed too where they are
+    // narrow (area / perimeter at most kNarrowWidth edge lengths): the strips of faces that
+    // irregular samples' rings disagree on and the voids between random samples, not
+    // unscanned regions.
+    void setNarrowGapLimit(std::size_t edges) noexcept { narrowMaxEdges_ = edges; }
+    static constexpr double kNarrowWidth = 1.0;
+
     std::size_t triangleCount() const noexcept { return faces_.size(); }
     // Faces as unordered triples until closeSmallLoops, consistently oriented after it.
     std::vector<Triangle> takeTriangles() { return std::move(faces_); }
@@ -103,6 +110,7 @@ private:
     std::size_t closeGaps(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& gapEdges, std::size_t maxEdges,
                           std::size_t seamMaxEdges, std::span<const std::uint8_t> seam);
     bool closeLoop(const std::vector<std::uint32_t>& loop);
+    bool narrow(const std::vector<std::uint32_t>& loop) const;
     Eigen::Vector3f faceNormal(const Triangle& t) const;  // area-weighted
     Eigen::Vector3f cornerNormal(std::uint32_t v, std::uint32_t except) const;  // of v's faces but one
     bool upsideDown(const Triangle& t, std::uint32_t self) const;  // t points away from all three corners
@@ -126,6 +134,7 @@ private:
     std::vector<std::uint32_t> blockers_;  // faces in the way of a gap's patch (closeLoop)
     std::function<bool(const Triangle&, bool)> obstacle_;
     std::uint8_t pass_ = 0;
+    std::size_t narrowMaxEdges_ = 0;
     VertexFans vertexFaces_;
     Counts counts_;
 };

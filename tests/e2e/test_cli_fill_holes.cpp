@@ -54,11 +54,14 @@ TEST(CliFillHoles, ClosesACubeAndKeepsTheLabels) {
 }
 
 TEST(CliFillHoles, ReconstructFillsTheHolesOfAScanWithDropouts) {
+    // Dropouts of 1.5 mm radius at 0.3 mm spacing: holes ten spacings across, which the
+    // reconstruction leaves open (it closes the gaps of a few spacings that irregular samples
+    // leave, and the dropouts of 1 mm that this test used before came down to those).
     test::ScratchDir dir;
     const std::string pts = (dir / "pts.ply").string(), mesh = (dir / "mesh.ply").string(),
                       open = (dir / "open.ply").string(), filled = (dir / "filled.ply").string();
     auto r = cli("synth --type pot-fragment --seed 3 --length 30 --mesh '" + (dir / "truth.ply").string() +
-                     "' --points '" + pts + "' --spacing 0.3 --noise 0.01 --dropout 0.02 --dropout-radius 1.0",
+                     "' --points '" + pts + "' --spacing 0.3 --noise 0.01 --dropout 0.02 --dropout-radius 1.5",
                  dir);
     ASSERT_EQ(r.exitCode, 0) << r.err;
     r = cli("reconstruct '" + pts + "' -o '" + open + "' --json", dir);

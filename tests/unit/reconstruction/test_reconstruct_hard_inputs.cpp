@@ -100,23 +100,25 @@ TEST(ReconstructHardInputs, DensityThatHalvesAcrossTheToolGivesAClosedSurface) {
     }
 }
 
-TEST(ReconstructHardInputs, PointsStrewnAtRandomNeedAWiderSphere) {
+TEST(ReconstructHardInputs, PointsStrewnAtRandomCloseAtTheDefaults) {
     // Points at random on the sphere (no scan lines, so close pairs beside wide voids: the
-    // distance to the 6th neighbour is 2.4 times the nearest's, against 1.7 in scans). At the
-    // default mu the voids wider than the sphere of influence stay open, the rest is a usable
-    // surface for hole filling; mu 4.5, as docs/reconstruction.md advises, closes it.
+    // distance to the 6th neighbour is 2.4 times the nearest's, against 1.7 in scans). Before
+    // issue 17 the voids wider than the sphere of influence stayed open at the default mu and
+    // only mu 4.5 closed it; the spacing from the 8th neighbour and the proven rings close it
+    // at the defaults, and a wider sphere still does.
     const PointCloud lattice = test::fibonacciSphere(40000, kRadius);
     std::mt19937 rng(5);
     PointCloud c;
     for (std::size_t i = 0; i < lattice.size(); ++i)
         if (rng() % 4 == 0) c.addPoint(lattice.position(i));
-    const IndexedMesh narrow = reconstruct(c);
-    expectUsable(narrow, 0.6);
-    ReconstructionOptions wide;
-    wide.mu = 4.5f;
-    const IndexedMesh m = reconstruct(c, wide);
+    const IndexedMesh m = reconstruct(c);
     expectUsable(m, 0.99);
     EXPECT_EQ(computeMeshStats(m).boundaryLoops, 0u);
+    ReconstructionOptions wide;
+    wide.mu = 4.5f;
+    const IndexedMesh w = reconstruct(c, wide);
+    expectUsable(w, 0.99);
+    EXPECT_EQ(computeMeshStats(w).boundaryLoops, 0u);
 }
 
 TEST(ReconstructHardInputs, NoiseOfHalfTheSpacingStaysManifoldAndNearTheSurface) {
