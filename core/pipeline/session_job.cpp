@@ -1,12 +1,12 @@
 // The whole-session job (session_job.h).
 #include "pipeline/session_job.h"
 
-#include <chrono>
 #include <fstream>
 #include <iterator>
 #include <optional>
 
 #include "base/error.h"
+#include "base/stopwatch.h"
 #include "io/atomic_file.h"
 #include "catalogue/catalogue.h"
 #include "pipeline/artifact_output.h"
@@ -15,10 +15,6 @@
 namespace lithoscan::pipeline {
 
 namespace {
-double since(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
 void writeJsonFile(const std::filesystem::path& p, const nlohmann::json& j) {
     io::AtomicFileWriter f(p);
     f.write(j.dump(2) + "\n");
@@ -41,7 +37,7 @@ void makeOutputFolder(const std::filesystem::path& out) {
 }
 
 SessionProcessingResult processGrouped(const SessionProcessing& job, const SessionBoard& b, const proc::GroupingResult& groups,
-                                       double tPoints, std::chrono::steady_clock::time_point t0, const Progress& progress) {
+                                       double tPoints, const Stopwatch& t0, const Progress& progress) {
     namespace fs = std::filesystem;
     writeJsonFile(job.out / "groups.json", groupingJson(groups));
     std::optional<CatalogueTarget> target;
@@ -83,7 +79,7 @@ SessionProcessingResult processGrouped(const SessionProcessing& job, const Sessi
                                    {"grouping", groups.seconds},
                                    {"pipeline_wall", rep.wallSeconds},
                                    {"stages", stageSecondsJson(rep.seconds)},
-                                   {"total", since(t0)}}}};
+                                   {"total", t0.seconds()}}}};
     writeJsonFile(job.out / "summary.json", result.summary);
     result.summary["grouping"] = groupingJson(groups);
     nlohmann::json arts = nlohmann::json::array();
@@ -96,11 +92,11 @@ SessionProcessingResult processGrouped(const SessionProcessing& job, const Sessi
 
 SessionProcessingResult processSession(const SessionProcessing& job, const Progress& progress) {
     makeOutputFolder(job.out);
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch t0;
     progress.report(0.0, "reading the session");
     const SessionBoard b = readSessionBoard(job.session);
     progress.throwIfCancelled();
-    const double tPoints = since(t0);
+    const double tPoints = t0.seconds();
     if (job.onPoints) job.onPoints(b.info, b.points, b.storedCalibration);
 
     progress.report(0.05, "grouping");
@@ -113,7 +109,7 @@ SessionProcessingResult processSession(const SessionProcessing& job, const Progr
 SessionProcessingResult processConfirmedGroups(const SessionProcessing& job, const SessionBoard& board,
                                                const proc::GroupingResult& groups, const Progress& progress) {
     makeOutputFolder(job.out);
-    return processGrouped(job, board, groups, 0.0, std::chrono::steady_clock::now(), progress);
+    return processGrouped(job, board, groups, 0.0, Stopwatch{}, progress);
 }
 
 }  // namespace lithoscan::pipeline

@@ -1,7 +1,6 @@
 #include "processing/pipeline.h"
 
 #include <atomic>
-#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -11,13 +10,11 @@
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
+#include "base/stopwatch.h"
+
 namespace lithoscan::proc {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The progress of one artifact: its own callback, stopped by the pipeline's token or its own.
 class ArtifactProgress {
@@ -53,24 +50,24 @@ void runStages(const PointCloud& board, const Group& g, const PipelineOptions& o
     const char* stage = "select";
     try {
         progress.throwIfCancelled();
-        auto t = Clock::now();
+        Stopwatch t;
         PointCloud pts = board.select(g.points);
-        r.seconds.select = since(t);
+        r.seconds.select = t.seconds();
 
         stage = "merging";
-        t = Clock::now();
+        t.restart();
         PointCloud merged = mergeHeads(pts, o.merge, &r.merge, progress.sub(0.0, 0.1));
         pts = PointCloud{};
-        r.seconds.merge = since(t);
+        r.seconds.merge = t.seconds();
 
         stage = "registration";
-        t = Clock::now();
+        t.restart();
         r.frame = artifactFrame(merged);
         toArtifactFrame(merged, r.frame);
-        r.seconds.registration = since(t);
+        r.seconds.registration = t.seconds();
 
         stage = "reconstruction";
-        t = Clock::now();
+        t.restart();
         ReconstructionReport rr;
         // Reconstruction orients faces towards the heads that saw the points; the heads' view
         // directions are board directions, so it runs on the board-frame points and the mesh is
@@ -80,15 +77,15 @@ void runStages(const PointCloud& board, const Group& g, const PipelineOptions& o
         IndexedMesh mesh = reconstruct(boardFrame, o.reconstruction, progress.sub(0.1, o.fillHoles ? 0.8 : 1.0), &rr);
         boardFrame = PointCloud{};
         r.layersUsed = rr.layersUsed;
-        r.seconds.reconstruct = since(t);
+        r.seconds.reconstruct = t.seconds();
 
         if (o.fillHoles) {
             stage = "hole filling";
-            t = Clock::now();
+            t.restart();
             const HoleFillingReport hr = fillHoles(mesh, o.holes, progress.sub(0.8, 1.0));
             r.holesFound = hr.holesFound;
             r.holesFilled = hr.holesFilled;
-            r.seconds.fillHoles = since(t);
+            r.seconds.fillHoles = t.seconds();
         }
         toArtifactFrame(mesh.vertices, r.frame);
         r.triangles = mesh.triangles.size();
@@ -127,7 +124,7 @@ StageSeconds& StageSeconds::operator+=(const StageSeconds& o) {
 
 PipelineReport processGroups(const PointCloud& board, const GroupingResult& groups, const PipelineOptions& o,
                              const ArtifactSink& sink, const Progress& progress) {
-    const auto t0 = Clock::now();
+    const Stopwatch t0;
     PipelineReport report;
     const std::size_t n = groups.groups.size();
     report.artifacts.reserve(n);
@@ -169,7 +166,7 @@ PipelineReport processGroups(const PointCloud& board, const GroupingResult& grou
                     return;
                 }
                 if (out->record.ok && sink) {
-                    const auto t = Clock::now();
+                    const Stopwatch t;
                     try {
                         sink(*out);
                     } catch (const Cancelled&) {
@@ -179,7 +176,7 @@ PipelineReport processGroups(const PointCloud& board, const GroupingResult& grou
                         out->record.ok = false;
                         out->record.error = std::string("writing: ") + e.what();
                     }
-                    out->record.seconds.sink = since(t);
+                    out->record.seconds.sink = t.seconds();
                 } else if (sink) {
                     try {
                         sink(*out);  // the sink records failures too
@@ -196,7 +193,7 @@ PipelineReport processGroups(const PointCloud& board, const GroupingResult& grou
                 progress.report(static_cast<double>(report.artifacts.size()) / static_cast<double>(std::max<std::size_t>(n, 1)),
                                 "processing artifacts");
             }));
-    report.wallSeconds = since(t0);
+    report.wallSeconds = t0.seconds();
     if (cancelled) throw Cancelled();
     return report;
 }

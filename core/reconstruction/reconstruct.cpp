@@ -2,7 +2,6 @@
 // triangles, gap closing and orientation, with the time of each stage.
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <optional>
@@ -11,6 +10,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "base/stopwatch.h"
 #include "geometry/normals.h"
 #include "geometry/spatial_order.h"
 #include "mesh/orientation.h"
@@ -20,9 +20,6 @@
 
 namespace lithoscan {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Local spacing s of the sphere of influence, measured so that it means the same on any
 // sampling. The paper's s is p's nearest-neighbour distance, which on irregular samples says
@@ -174,7 +171,7 @@ Pass preparePass(std::span<const Eigen::Vector3f> all, std::span<const std::uint
 
 IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o, const Progress& progress,
                         ReconstructionReport* reportOut) {
-    const auto t0 = Clock::now();
+    const Stopwatch total;
     ReconstructionReport report;
     report.inputPoints = cloud.size();
     if (cloud.size() < 3)
@@ -184,7 +181,7 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
 
     // Step 1 on the whole cloud, then merge duplicates (scanners repeat points where heads
     // overlap; a duplicate has no tangent-plane direction and no Delaunay cell).
-    auto t = Clock::now();
+    Stopwatch t;
     // Work in Morton (Z-curve) order: neighbours in space become neighbours in memory, which
     // the k-d tree queries and every per-point loop after them feel (scanners and samplers
     // deliver points in no such order).
@@ -233,11 +230,11 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     report.usedPoints = pts.size();
     const std::size_t n = pts.size();
     if (n < 3) throw InvalidArgument("reconstruction needs at least 3 distinct points");
-    report.secondsNeighbours = since(t);
+    report.secondsNeighbours = t.seconds();
     progress.throwIfCancelled();
 
     // Layers (section IV steps 1-6) and the decision whether to use them.
-    t = Clock::now();
+    t.restart();
     bool useLayers = false;
     LayerSplit split;
     if (o.layers != LayerMode::Off) {
@@ -253,7 +250,7 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         // 4 bytes a neighbour are freed before the layers' own tables need fresh memory.
         decltype(knn.squaredDistance)().swap(knn.squaredDistance);
     }
-    report.secondsLayers = since(t);
+    report.secondsLayers = t.seconds();
 
     TriangleAssembly assembly(pts, std::vector<Eigen::Vector3f>(n, Eigen::Vector3f::UnitZ()));
     assembly.setNarrowGapLimit(o.closeNarrowLoopsUpTo);
@@ -263,7 +260,7 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     std::vector<std::uint8_t> shared;
     std::vector<Eigen::Vector3f> firstNormal;  // layer-0 normals of the shared border points
     auto runPass = [&](std::span<const std::uint32_t> subset, Pass pass, const Progress& p) {
-        auto tr = Clock::now();
+        std::optional<ScopedTimer> timer(std::in_place, report.secondsRings);
         for (std::size_t i = 0; i < subset.size(); ++i) {
             const std::uint32_t g = subset[i];
             spacingOf[g] = pass.spacing[i];
@@ -297,22 +294,18 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         report.widenedRings += widened;
         std::vector<Eigen::Vector3f>().swap(pass.points);
         pass.knn = NeighborTable{};
-        report.secondsRings += since(tr);
-        tr = Clock::now();
+        timer.emplace(report.secondsAssembly);  // the rings' time is added, the assembly's starts
         assembly.addPass(rings, subset, maxEdge, shared);
-        report.secondsAssembly += since(tr);
     };
     auto timedPrepare = [&](std::span<const std::uint32_t> subset, NeighborTable subsetKnn) {
-        auto tn = Clock::now();
+        const ScopedTimer timer(report.secondsNormals);
         Pass pass = preparePass(pts, subset, std::move(subsetKnn), o.k);
-        report.secondsNormals += since(tn);
         return pass;
     };
     // A layer's neighbours among its own points, from step 1's table.
     auto layerNeighbours = [&](std::span<const std::uint32_t> subset, const Progress& p) {
-        auto tn = Clock::now();
+        const ScopedTimer timer(report.secondsNeighbours);
         NeighborTable table = subsetNeighbors(*index, knn, subset, o.k, p);
-        report.secondsNeighbours += since(tn);
         return table;
     };
 
@@ -334,9 +327,8 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         // Step 8: its border points join the other layer.
         // Its small gaps are closed first: on irregular samples the rings of one layer leave
         // thousands, and every point around one would join the other layer as a border point.
-        const auto tg = Clock::now();
+        const ScopedTimer timer(report.secondsGaps);
         report.closedGaps += assembly.closeSmallLoops(o.closeLoopsUpTo);
-        report.secondsGaps += since(tg);
         const std::vector<std::uint32_t> border = assembly.borderVertices();
         report.sharedBorderPoints = border.size();
         shared.assign(n, 0);
@@ -354,9 +346,10 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
         runPass(second, timedPrepare(second, std::move(secondKnn)), progress.sub(0.55, 0.85));
     }
     progress.throwIfCancelled();
-    auto tc = Clock::now();
-    report.closedGaps += assembly.closeSmallLoops(o.closeLoopsUpTo, o.closeSeamLoopsUpTo, shared);
-    report.secondsGaps += since(tc);
+    {
+        const ScopedTimer timer(report.secondsGaps);
+        report.closedGaps += assembly.closeSmallLoops(o.closeLoopsUpTo, o.closeSeamLoopsUpTo, shared);
+    }
     report.byThree = assembly.counts().byThree;
     report.byTwo = assembly.counts().byTwo;
     report.byOne = assembly.counts().byOne;
@@ -370,7 +363,7 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
                               " points: they are collinear, too few, or too unevenly spaced for mu = " +
                               std::to_string(o.mu));
     // Every sample on the surface: islands go, and the points on no triangle are put in.
-    t = Clock::now();
+    t.restart();
     report.islandFaces = dropIslands(faces, n);
     const PointInsertionReport inserted = insertLeftOutPoints(pts, *index, spacingOf, faces);
     index.reset();
@@ -378,7 +371,7 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     report.pointsOnNoTriangle = inserted.tooFar + inserted.noRoom;
     report.tooFar = inserted.tooFar;
     report.noRoom = inserted.noRoom;
-    report.secondsInsertion = since(t);
+    report.secondsInsertion = t.seconds();
     // The cloud's index of each used point.
     std::vector<std::uint32_t> original(kept.size());
     for (std::size_t j = 0; j < kept.size(); ++j) original[j] = order[kept[j]];
@@ -386,7 +379,7 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     // Orientation, still in Morton order where the faces' corners are close in memory: the
     // assembly made the faces consistent; each part is turned outward (towards the heads
     // where known), and the vertex normals follow.
-    t = Clock::now();
+    t.restart();
     std::vector<Eigen::Vector3f> reference;
     if (cloud.hasHeads() &&
         std::none_of(cloud.heads().begin(), cloud.heads().end(), [](Head h) { return h == Head::Unknown; })) {
@@ -395,7 +388,7 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     }
     orientOutward(pts, faces, reference);
     const std::vector<Eigen::Vector3f> normals = vertexNormals(pts, faces);
-    report.secondsOrientation = since(t);
+    report.secondsOrientation = t.seconds();
 
     // Back to the cloud's own order: vertex i is point i (less the merged duplicates).
     IndexedMesh mesh;
@@ -415,7 +408,7 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     mesh.vertices.enableNormals();
     for (std::size_t i = 0; i < n; ++i) mesh.vertices.setNormal(original[i], normals[i]);
     report.triangles = mesh.triangles.size();
-    report.secondsTotal = since(t0);
+    report.secondsTotal = total.seconds();
     progress.report(1.0, "reconstruction");
     if (reportOut) *reportOut = report;
     return mesh;
