@@ -30,6 +30,9 @@ namespace {
 // measured on the scanner's samples) it is the spacing a scan of that density would have, and
 // averaged over the point and its six nearest it is steady against noise and clumps.
 constexpr std::size_t kSpacingRank = 8;
+// Layer 0's gaps are closed before its border joins layer 1 when more than one point in this
+// many is on its border.
+constexpr std::size_t kBorderShareToClose = 50;
 constexpr float kRankOverNearest = 1.95f;
 
 // Each point's spacing from its rank distance alone.
@@ -200,21 +203,27 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     // surface they sample (a stray reflection, dust on the glass). Its sphere of influence would
     // reach across the tool, so it is left out of the mesh like a duplicate.
     const std::vector<float> rank = rankSpacing(knn);
+    enum : std::uint8_t { kKept, kDuplicate, kOutlier };
+    std::vector<std::uint8_t> verdict(input.size());
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(input.size()), 16384),
+                      [&](const auto& r) {
+                          for (std::uint32_t i = r.begin(); i != r.end(); ++i) {
+                              bool duplicate = false;
+                              const auto nb = knn.neighbors(i);
+                              const auto d2 = knn.squaredDistances(i);
+                              for (std::size_t j = 0; j < nb.size() && d2[j] <= tolerance * tolerance; ++j)
+                                  if (nb[j] < i) duplicate = true;
+                              verdict[i] = duplicate                                         ? kDuplicate
+                                           : isOutlier(i, input, rank, knn, o.outlierFactor) ? kOutlier
+                                                                                             : kKept;
+                          }
+                      });
     std::vector<std::uint32_t> kept;
     kept.reserve(input.size());
     for (std::uint32_t i = 0; i < input.size(); ++i) {
-        bool duplicate = false;
-        const auto nb = knn.neighbors(i);
-        const auto d2 = knn.squaredDistances(i);
-        for (std::size_t j = 0; j < nb.size() && d2[j] <= tolerance * tolerance; ++j)
-            if (nb[j] < i) duplicate = true;
-        if (duplicate) {
-            ++report.duplicatePoints;
-        } else if (isOutlier(i, input, rank, knn, o.outlierFactor)) {
-            ++report.outlierPoints;
-        } else {
-            kept.push_back(i);
-        }
+        if (verdict[i] == kKept) kept.push_back(i);
+        report.duplicatePoints += verdict[i] == kDuplicate;
+        report.outlierPoints += verdict[i] == kOutlier;
     }
     std::vector<Eigen::Vector3f> pts;
     if (kept.size() != input.size()) {
@@ -325,11 +334,16 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
                 progress.sub(0.2, 0.5));
         progress.throwIfCancelled();
         // Step 8: its border points join the other layer.
-        // Its small gaps are closed first: on irregular samples the rings of one layer leave
-        // thousands, and every point around one would join the other layer as a border point.
-        const ScopedTimer timer(report.secondsGaps);
-        report.closedGaps += assembly.closeSmallLoops(o.closeLoopsUpTo);
-        const std::vector<std::uint32_t> border = assembly.borderVertices();
+        // Where its rings left many small gaps (irregular samples: thousands), they are closed
+        // first, or every point around one would join the other layer as a border point. A
+        // scan's layer has its margin for a border, a few in a thousand of its points; the
+        // closing's pass over all faces is then left to the end.
+        std::vector<std::uint32_t> border = assembly.borderVertices();
+        if (border.size() * kBorderShareToClose > layer[0].size()) {
+            const ScopedTimer timer(report.secondsGaps);
+            report.closedGaps += assembly.closeSmallLoops(o.closeLoopsUpTo);
+            border = assembly.borderVertices();
+        }
         report.sharedBorderPoints = border.size();
         shared.assign(n, 0);
         firstNormal.assign(n, Eigen::Vector3f::Zero());

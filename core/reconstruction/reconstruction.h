@@ -28,7 +28,7 @@ namespace lithoscan {
 enum class LayerMode { Automatic, On, Off };
 
 struct ReconstructionOptions {
-    std::size_t k = 16;          // neighbours searched per sample (step 1); candidates come from these
+    std::size_t k = 16;          // neighbours searched per sample (step 1); candidates come from these, more where a ring needs them
     float mu = 2.8f;             // sphere of influence radius factor (the paper's m)
     LayerMode layers = LayerMode::Automatic;
     float maxSectorDegrees = 150.f;     // a wider angular gap between ring neighbours is a border
