@@ -34,16 +34,20 @@ double cross(const Mapped& o, const Mapped& a, const Mapped& b) {
 
 // Andrew's monotone chain; returns the hull counter-clockwise, collinear points left out.
 void convexHull(std::vector<Mapped>& pts, std::vector<Mapped>& hull) {
-    // At most k + 1 points (13 by default): insertion sort, the same order as any sort by this
+    // Mostly k + 1 points (17 by default): insertion sort, the same order as any sort by this
     // strict order, without std::sort's set-up.
     auto before = [](const Mapped& a, const Mapped& b) {
         return a.x != b.x ? a.x < b.x : (a.y != b.y ? a.y < b.y : a.id < b.id);
     };
-    for (std::size_t i = 1; i < pts.size(); ++i) {
-        const Mapped m = pts[i];
-        std::size_t j = i;
-        for (; j > 0 && before(m, pts[j - 1]); --j) pts[j] = pts[j - 1];
-        pts[j] = m;
+    if (pts.size() > 32) {
+        std::sort(pts.begin(), pts.end(), before);  // a widened ring's candidates
+    } else {
+        for (std::size_t i = 1; i < pts.size(); ++i) {
+            const Mapped m = pts[i];
+            std::size_t j = i;
+            for (; j > 0 && before(m, pts[j - 1]); --j) pts[j] = pts[j - 1];
+            pts[j] = m;
+        }
     }
     hull.clear();
     const std::size_t n = pts.size();

@@ -30,6 +30,8 @@ namespace {
 // measured on the scanner's samples) it is the spacing a scan of that density would have, and
 // averaged over the point and its six nearest it is steady against noise and clumps.
 constexpr std::size_t kSpacingRank = 8;
+// At most this many candidates for a ring built again from a wider search.
+constexpr std::size_t kMaxWidenedCandidates = 64;
 // Layer 0's gaps are closed before its border joins layer 1 when more than one point in this
 // many is on its border.
 constexpr std::size_t kBorderShareToClose = 50;
@@ -295,6 +297,9 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
                 if (f.index == g) continue;
                 const std::uint32_t local = localOf.empty() ? f.index : localOf[f.index];
                 if (local != UINT32_MAX) out.push_back({local, f.squaredDistance});
+                // A ring of more candidates is no sample of a surface (a stray whose own
+                // spacing spans the tool): the nearest are enough to give it its few faces.
+                if (out.size() == kMaxWidenedCandidates) break;
             }
         };
         std::size_t widened = 0;
