@@ -4,8 +4,10 @@
 // few in a million; under noise of half the spacing, or in the clumps of random samples, a few
 // in a thousand. Each is a measurement, so it is put in the surface where it projects: into the
 // face under it (split in three) or, when it projects next to an edge, into that edge (both
-// faces split in two). A point farther from every face than `maxHeight` spacings is left out,
-// as is one whose projection would make a face thinner than `minShare` of the face it splits.
+// faces split in two), and Lawson's flips then give it proper faces. Each insertion is tried
+// and undone unless every face about the point is proper and faces as the ones it came from.
+// A point farther from every face than `maxHeight` spacings is left out (too far), and so is one
+// that no split fits (no room).
 #pragma once
 
 #include <cstdint>

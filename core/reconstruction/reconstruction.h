@@ -12,6 +12,10 @@
 // triangulated alone (step 7), its border points join layer 1 (step 8), layer 1 is
 // triangulated and its triangles join the first (step 9). Small gaps that disagreeing rings
 // leave are closed, then the faces are oriented consistently and outward (orientation.h).
+// The same defaults hold on any sampling (issue 17; docs/reconstruction.md, "Any sampling"):
+// the spacing comes from the 8th neighbour, rings that k neighbours cannot prove are built from
+// a wider search (local_delaunay.h), outliers are left out, and the points the assembly left
+// on no triangle are put into the surface (point_insertion.h).
 #pragma once
 
 #include <cstddef>
