@@ -121,6 +121,7 @@ private:
     void keepEveryVertexInTheSurface(std::vector<std::uint32_t>& faces) const;
     static void splitAtRepeats(const std::vector<std::uint32_t>& walk, std::vector<std::vector<std::uint32_t>>& pieces);
     std::int64_t faceWith(std::uint32_t a, std::uint32_t b) const;  // the face that runs a -> b, or -1
+    static Triangle sortedCorners(std::uint32_t a, std::uint32_t b, std::uint32_t c) noexcept;  // ascending
     void insert(const Triangle& t);
 
     std::span<const Eigen::Vector3f> points_;
