@@ -7,65 +7,14 @@
 
 #include <Eigen/Geometry>
 
+#include "mesh/half_edge_table.h"
+
 namespace lithoscan {
 namespace {
 
 constexpr double kInfinite = std::numeric_limits<double>::infinity();
 
-std::uint64_t key(std::uint32_t a, std::uint32_t b) { return (static_cast<std::uint64_t>(a) << 32) | b; }
-
-// Half-edge keys to faces, open addressing with linear probing (a few hundred entries per call:
-// no allocation per entry, as a node-based map makes). Erased entries become tombstones.
-class HalfEdgeTable {
-public:
-    explicit HalfEdgeTable(std::size_t expected) {
-        std::size_t cap = 64;
-        while (cap < 2 * expected) cap *= 2;
-        key_.assign(cap, kEmpty);
-        value_.resize(cap);
-    }
-    void insert(std::uint64_t k, std::uint32_t v) {
-        if (2 * (used_ + 1) > key_.size()) grow();
-        std::size_t s = slot(k);
-        while (key_[s] != kEmpty && key_[s] != kDead && key_[s] != k) s = (s + 1) & (key_.size() - 1);
-        if (key_[s] == k) return;  // first face kept
-        if (key_[s] == kEmpty) ++used_;
-        key_[s] = k;
-        value_[s] = v;
-    }
-    const std::uint32_t* find(std::uint64_t k) const {
-        for (std::size_t s = slot(k);; s = (s + 1) & (key_.size() - 1)) {
-            if (key_[s] == kEmpty) return nullptr;
-            if (key_[s] == k) return &value_[s];
-        }
-    }
-    bool contains(std::uint64_t k) const { return find(k) != nullptr; }
-    void erase(std::uint64_t k) {
-        for (std::size_t s = slot(k);; s = (s + 1) & (key_.size() - 1)) {
-            if (key_[s] == kEmpty) return;
-            if (key_[s] == k) {
-                key_[s] = kDead;
-                return;
-            }
-        }
-    }
-
-private:
-    static constexpr std::uint64_t kEmpty = ~std::uint64_t{0}, kDead = ~std::uint64_t{0} - 1;
-    std::size_t slot(std::uint64_t k) const { return static_cast<std::size_t>((k * 0x9e3779b97f4a7c15ull) >> 32) & (key_.size() - 1); }
-    void grow() {
-        std::vector<std::uint64_t> keys(2 * key_.size(), kEmpty);
-        std::vector<std::uint32_t> values(keys.size());
-        keys.swap(key_);
-        values.swap(value_);
-        used_ = 0;
-        for (std::size_t i = 0; i < keys.size(); ++i)
-            if (keys[i] != kEmpty && keys[i] != kDead) insert(keys[i], values[i]);
-    }
-    std::vector<std::uint64_t> key_;
-    std::vector<std::uint32_t> value_;
-    std::size_t used_ = 0;  // slots not empty (tombstones included)
-};
+std::uint64_t key(std::uint32_t a, std::uint32_t b) { return halfEdgeKey(a, b); }
 
 // Twice the area and the longest edge squared, in double.
 std::pair<double, double> shape(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
@@ -151,6 +100,7 @@ LoopPatch triangulateLoop(std::span<const Eigen::Vector3f> points, std::span<con
         Eigen::Vector3d n;
         const auto [twiceArea, longest] = shape(points[loop[i]], points[loop[k]], points[loop[j]], &n);
         if (!(longest > 0) || twiceArea < o.minShape * longest) return kInfinite;
+        if (o.admissible && !o.admissible({loop[i], loop[k], loop[j]})) return kInfinite;
         double w = 0.5 * twiceArea;
         const bool fold = (k == i + 1 && folds(i, n)) || (j == k + 1 && folds(k, n)) || (i == 0 && j == m - 1 && folds(m - 1, n));
         if (fold || (testObstacles && cuts({loop[i], loop[k], loop[j]}))) w += penalty;

@@ -39,6 +39,9 @@ struct LoopTriangulationOptions {
     // the loop has at most this many edges, the patch is chosen again with every candidate
     // face tested (m^3 / 6 of them).
     std::size_t obstacleResolveUpTo = 12;
+    // When set, faces it refuses are never chosen (hole filling: faces that turn against the
+    // loop in its plane, so that the patch is a plane triangulation there).
+    std::function<bool(const Triangle&)> admissible;
 };
 
 // Whether a face of the patch cuts what must not be cut (hole filling: the faces about the

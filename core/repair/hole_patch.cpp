@@ -5,15 +5,14 @@
 #include <memory>
 #include <numeric>
 #include <optional>
+#include <functional>
 
 #include <Eigen/Geometry>
 
 #include "base/error.h"
-#include "geometry/knn_index.h"
 #include "mesh/loop_triangulation.h"
-#include "reconstruction/local_delaunay.h"
-#include "reconstruction/triangle_assembly.h"
 #include "repair/hole_crease.h"
+#include "repair/patch_insertion.h"
 #include "repair/patch_obstacles.h"
 #include "repair/smoothing.h"
 
@@ -63,14 +62,6 @@ private:
     std::vector<std::uint32_t> key_, value_;
 };
 
-// Same cyclic order?
-bool sameTurn(const Triangle& a, const Triangle& b) {
-    for (int k = 0; k < 3; ++k)
-        if (a[0] == b[k]) return a[1] == b[(k + 1) % 3];
-    return true;
-}
-
-
 // Area-weighted normals from the local faces; zero for a vertex without faces.
 std::vector<Eigen::Vector3f> faceNormals(const Local& local) {
     std::vector<Eigen::Vector3f> n(local.pts.size(), Eigen::Vector3f::Zero());
@@ -102,47 +93,6 @@ std::vector<Eigen::Vector3f> coherentNormals(const Local& local, const std::vect
     return out;
 }
 
-// The frames of a loop's vertices: the mean of the surface's normal at the vertex and the
-// normal of the patch-to-be beside it (the plane through the border's tangent and the way
-// into the hole, towards the new points nearby). Where the border runs along a sharp crease
-// (a hole that reaches the margin of a thin blade) the surface left at a border vertex is the
-// other face only, whose normal turns far from the patch: sectors measured about it would
-// make the patch's triangles there overlap the other face's, and the rings would leave the
-// strip along the crease open. The mean sees both sides unfolded; on a smooth border the two
-// normals agree and the frame is the surface's.
-void borderFrames(const Local& local, const std::vector<std::uint32_t>& loop, std::span<const Eigen::Vector3f> newPoints,
-                  float l, const FittedPlane& plane, std::vector<Eigen::Vector3f>& frames) {
-    const std::size_t m = loop.size();
-    std::vector<Eigen::Vector3f> pos(m);
-    for (std::size_t i = 0; i < m; ++i) pos[i] = local.pts[loop[i]];
-    std::unique_ptr<KnnIndex> near;
-    if (!newPoints.empty()) near = std::make_unique<KnnIndex>(newPoints);
-    std::vector<Neighbor> found;
-    for (std::size_t i = 0; i < m; ++i) {
-        const Eigen::Vector3f p = pos[i];
-        const Eigen::Vector3f t = (pos[(i + 1) % m] - pos[(i + m - 1) % m]).normalized();
-        Eigen::Vector3f inward = plane.centre - p;
-        if (near) {
-            near->radius(p, 2.5f * l, found);
-            if (!found.empty()) {
-                Eigen::Vector3f mean = Eigen::Vector3f::Zero();
-                for (const Neighbor& nb : found) mean += newPoints[nb.index];
-                inward = mean / static_cast<float>(found.size()) - p;
-            }
-        }
-        inward -= inward.dot(t) * t;
-        Eigen::Vector3f side = t.cross(inward);  // the patch's normal, oriented like the surroundings
-        Eigen::Vector3f& f = frames[loop[i]];
-        if (side.squaredNorm() == 0) {
-            if (f.squaredNorm() == 0) f = plane.normal;
-            continue;
-        }
-        side.normalize();
-        const Eigen::Vector3f sum = f + side;
-        f = sum.squaredNorm() > 1e-6f ? sum.normalized() : side;
-    }
-}
-
 // Faces about each vertex of a small face set, in CSR form (a counting sort: no hashing, no
 // comparison sort).
 struct Fans {
@@ -169,7 +119,6 @@ struct Fans {
     std::span<const std::uint32_t> of(std::uint32_t v) const { return {face.data() + start[v], face.data() + start[v + 1]}; }
 };
 
-bool hasVertex(const Triangle& t, std::uint32_t v) { return t[0] == v || t[1] == v || t[2] == v; }
 bool runs(const Triangle& t, std::uint32_t a, std::uint32_t b) {
     return (t[0] == a && t[1] == b) || (t[1] == a && t[2] == b) || (t[2] == a && t[0] == b);
 }
@@ -253,80 +202,6 @@ std::vector<std::vector<std::uint32_t>> innerLoops(const Local& local) {
     return loops;
 }
 
-// The faces of the assembly that are new, turned to agree with the existing faces they join,
-// and without any that would give an edge a third face or run a half-edge twice.
-std::vector<Triangle> newFaces(const Local& local, std::vector<Triangle> all, double minShape) {
-    // Everything by the faces about each vertex (these sets are small, and sorting or hashing
-    // their edges cost more than the triangulation).
-    const std::size_t n = local.pts.size();
-    const std::span<const Triangle> before(local.faces);
-    Fans fans;
-    fans.build(n, before);
-    auto existingFace = [&](const Triangle& t) -> std::int64_t {
-        if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) return -1;
-        for (std::uint32_t f : fans.of(t[0]))
-            if (hasVertex(before[f], t[1]) && hasVertex(before[f], t[2])) return f;
-        return -1;
-    };
-    std::vector<std::int64_t> old(all.size());
-    for (std::uint32_t f = 0; f < all.size(); ++f) old[f] = existingFace(all[f]);
-    // Components of the assembly's faces across edges of two faces.
-    Fans allFans;
-    allFans.build(n, all);
-    std::vector<std::uint32_t> parent(all.size());
-    std::iota(parent.begin(), parent.end(), 0u);
-    auto find = [&](std::uint32_t x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    };
-    for (std::uint32_t f = 0; f < all.size(); ++f)
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = all[f][k], b = all[f][(k + 1) % 3];
-            std::uint32_t other = UINT32_MAX, count = 0;
-            for (std::uint32_t g : allFans.of(a))
-                if (g != f && hasVertex(all[g], b)) other = g, ++count;
-            if (count == 1 && other > f) parent[find(f)] = find(other);
-        }
-    std::vector<long> vote(all.size(), 0);  // per component root: agreeing minus disagreeing old faces
-    for (std::uint32_t f = 0; f < all.size(); ++f)
-        if (old[f] >= 0) vote[find(f)] += sameTurn(all[f], before[static_cast<std::size_t>(old[f])]) ? 1 : -1;
-    std::vector<Triangle> fresh;
-    for (std::uint32_t f = 0; f < all.size(); ++f) {
-        if (old[f] >= 0) continue;
-        Triangle t = all[f];
-        if (!local.fillable[t[0]] || !local.fillable[t[1]] || !local.fillable[t[2]]) continue;
-        // A face without area against its edges is never emitted: its gap goes to the closing.
-        if (!properFace(local.pts, t, minShape)) continue;
-        const long v = vote[find(f)];
-        if (v == 0) continue;  // joins no existing face: an island
-        if (v < 0) std::swap(t[1], t[2]);
-        fresh.push_back(t);
-    }
-    // Half-edges and edges over the old faces and the new: drop new faces on a fault.
-    Fans both;
-    both.build(n, before, fresh);
-    auto faceOf = [&](std::uint32_t g) -> const Triangle& { return g < before.size() ? before[g] : fresh[g - before.size()]; };
-    auto faulty = [&](const Triangle& t) {
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-            if (a == b) return true;
-            std::size_t directed = 0, undirected = 0;
-            for (std::uint32_t g : both.of(a)) {
-                const Triangle& u = faceOf(g);
-                if (!hasVertex(u, b)) continue;
-                ++undirected;
-                if (runs(u, a, b)) ++directed;
-            }
-            if (directed > 1 || undirected > 2) return true;
-        }
-        return false;
-    };
-    std::vector<Triangle> kept;
-    for (const Triangle& t : fresh)
-        if (!faulty(t)) kept.push_back(t);
-    return kept;
-}
-
 // The faces (loop[i], loop[i + 1], apex), turned to run against the faces beside the loop,
 // appended when every one is proper, none turns from the face beside it by more than
 // acos(minCos), and (with `normals`) each faces the way the surface does at its loop vertices.
@@ -366,114 +241,6 @@ bool fanTo(Local& local, std::vector<std::uint32_t> loop, std::uint32_t apex, do
     }
     local.faces.insert(local.faces.end(), fan.begin(), fan.end());
     return true;
-}
-
-// One round: couple and triangulate every loop (steps (2)-(6)); the gaps the rings leave are
-// closed afterwards (closeSmall). Returns the number of faces added.
-std::size_t fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loops, const HolePatchOptions& o) {
-    const std::vector<Eigen::Vector3f> surfaceNormal = faceNormals(local);
-    const std::vector<Eigen::Vector3f> curveNormal =
-        !o.coupling.curve.follow ? std::vector<Eigen::Vector3f>{}
-                                 : coherentNormals(local, surfaceNormal, o.coupling.curve.maxFanDegrees);
-    std::vector<float> maxEdge(local.pts.size(), 0.f);
-    std::vector<std::uint32_t> patchPoints;
-    std::vector<float> spacing;
-    std::vector<Eigen::Vector3f> frames = surfaceNormal;
-    std::vector<std::uint8_t> inPatch(local.pts.size(), 0);
-    std::vector<std::uint8_t> flipped;  // new points whose frame faces away from the surroundings
-    bool anyNew = false;
-    std::size_t newInRound = 0;
-    for (const auto& loop : loops) {
-        std::vector<Eigen::Vector3f> pos;
-        for (std::uint32_t v : loop) pos.push_back(local.pts[v]);
-        const FittedPlane plane = fitPlane(pos);
-        // The surface's normals along the loop, for the couple curves (zero: not trusted).
-        std::vector<Eigen::Vector3f> nrm;
-        if (!curveNormal.empty())
-            for (std::uint32_t v : loop) nrm.push_back(curveNormal[v]);
-        const CouplingResult c = couplePoints(pos, o.coupling, nrm);
-        const float l = c.meanEdgeLength;
-        borderFrames(local, loop, c.newPoints, l, plane, frames);
-        for (std::uint32_t v : loop) {
-            if (inPatch[v]) continue;
-            inPatch[v] = 1;
-            patchPoints.push_back(v);
-            spacing.push_back(l);
-        }
-        if (c.newPoints.empty()) continue;
-        anyNew = true;
-        newInRound += c.newPoints.size();
-        // The side of the surroundings, for the obstacles: the loop's frames are turned like
-        // the surface about it, the new points' like the loop's plane.
-        Eigen::Vector3f side = Eigen::Vector3f::Zero();
-        for (std::uint32_t v : loop) side += frames[v];
-        const bool turned = side.dot(plane.normal) < 0;
-        // Frames of the new points: the normals of the nearest border vertices, weighted by
-        // inverse squared distance.
-        const KnnIndex border{std::span<const Eigen::Vector3f>(pos)};
-        std::vector<Neighbor> near;
-        for (const Eigen::Vector3f& p : c.newPoints) {
-            const std::uint32_t id = local.add(p, kNone, true);
-            border.knn(p, std::min<std::size_t>(6, pos.size()), near);
-            Eigen::Vector3f n = Eigen::Vector3f::Zero();
-            for (const Neighbor& nb : near) {
-                Eigen::Vector3f nv = frames[loop[nb.index]];
-                if (nv.dot(plane.normal) < 0) nv = -nv;
-                n += nv / (nb.squaredDistance + 1e-4f * l * l);
-            }
-            frames.push_back(n.squaredNorm() > 0 ? n.normalized() : plane.normal);
-            flipped.resize(frames.size(), 0);
-            flipped.back() = turned ? 1 : 0;
-            maxEdge.push_back(0.f);
-            inPatch.push_back(1);
-            patchPoints.push_back(id);
-            spacing.push_back(l);
-        }
-    }
-    // No new points in any loop (small holes, and what later rounds leave): the rings and the
-    // assembly would only triangulate the border, which the closing does by least area.
-    if (!anyNew) return 0;
-    // One loop with one new point (a small hole): its star, where it is a fair patch (no face
-    // turned over against the surface, none folding by more than 120 degrees), without the
-    // rings and the assembly.
-    if (loops.size() == 1 && newInRound == 1 &&
-        fanTo(local, loops[0], static_cast<std::uint32_t>(local.pts.size() - 1), o.minFaceShape, -0.5f, &surfaceNormal))
-        return loops[0].size();
-    for (std::size_t i = 0; i < patchPoints.size(); ++i) maxEdge[patchPoints[i]] = 3.f * spacing[i];
-
-    TriangleAssembly assembly(local.pts, frames);
-    assembly.addFixedFaces(local.faces);
-    // The faces about the hole (and those of earlier rounds) must not be cut: the rings do
-    // not see them (patch_obstacles.h).
-    float meanSpacing = 0.f;
-    for (float s : spacing) meanSpacing += s;
-    meanSpacing = spacing.empty() ? 1.f : meanSpacing / static_cast<float>(spacing.size());
-    // The frames are unsigned for the assembly; the obstacles need the surroundings' side.
-    std::vector<Eigen::Vector3f> up = frames;
-    for (std::size_t v = 0; v < flipped.size(); ++v)
-        if (flipped[v]) up[v] = -up[v];
-    const PatchObstacles obstacles(local.pts, up, local.faces, 2.f * meanSpacing);
-    assembly.setObstacleTest(
-        [&obstacles](const Triangle& t, bool sectorsChecked) { return obstacles.cuts(t, sectorsChecked); });
-    if (patchPoints.size() >= 4) {
-        std::vector<Eigen::Vector3f> pts, normals;
-        for (std::uint32_t v : patchPoints) {
-            pts.push_back(local.pts[v]);
-            normals.push_back(frames[v]);
-        }
-        const KnnIndex index{std::span<const Eigen::Vector3f>(pts)};
-        const NeighborTable knn = index.allNeighbors(std::min(o.k, pts.size() - 1));
-        LocalDelaunayOptions ld;
-        ld.mu = o.mu;
-        ld.maxSectorDegrees = o.maxSectorDegrees;
-        const LocalRings rings = computeLocalRings(pts, normals, knn, spacing, ld);
-        assembly.addPass(rings, patchPoints, maxEdge);
-    }
-    // Orientation only: the gaps are closed by loop triangulation (closeSmall), not the assembly.
-    assembly.closeSmallLoops(0);
-    std::vector<Triangle> added = newFaces(local, assembly.takeTriangles(), o.minFaceShape);
-    local.faces.insert(local.faces.end(), added.begin(), added.end());
-    return added.size();
 }
 
 // A gap of three vertices with no area (u, b, w, b on the segment uw, to the tolerance): a
@@ -530,7 +297,8 @@ bool fanFromCentre(Local& local, const std::vector<std::uint32_t>& loop, double 
 // faces beside the loop and faces that cut the faces about the hole (patch_obstacles.h) where
 // any patch does. Removes the loops it closed from `loops`.
 void closeSmallOnce(Local& local, std::vector<std::vector<std::uint32_t>>& loops, std::size_t upTo,
-                    const HolePatchOptions& o, std::vector<std::vector<std::uint32_t>>& failed) {
+                    const HolePatchOptions& o, std::vector<std::vector<std::uint32_t>>& failed,
+                    const std::function<bool(const Triangle&)>& admissible) {
     std::vector<std::vector<std::uint32_t>> small, rest;
     double edges = 0, length = 0;
     for (auto& l : loops) {
@@ -589,6 +357,7 @@ void closeSmallOnce(Local& local, std::vector<std::vector<std::uint32_t>>& loops
     LoopTriangulationOptions lo;
     lo.minShape = o.minFaceShape;
     lo.maxEdges = upTo;
+    lo.admissible = admissible;
     const LoopClosingReport r = closeLoops(local.pts, local.faces, small, cuts, lo);
     for (std::size_t i : r.open)
         if (!splitAcrossFlatGap(local, small[i], o.minFaceShape) && !fanFromCentre(local, small[i], o.minFaceShape)) {
@@ -622,15 +391,321 @@ bool dropPatchFacesBeside(Local& local, const std::vector<std::vector<std::uint3
 // closeSmallOnce; where a loop stays open, the patch faces beside it go and the larger gap is
 // closed instead (twice at most): a gap that only folded faces could close next to a thin
 // margin is often one whose neighbours, taken out, leave a loop that closes flat.
-void closeSmall(Local& local, std::vector<std::vector<std::uint32_t>>& loops, std::size_t upTo, const HolePatchOptions& o) {
+// Returns whether patch faces were taken out (the patch's faces before the call then moved).
+// `admissible` as LoopTriangulationOptions' (for the first closing only).
+bool closeSmall(Local& local, std::vector<std::vector<std::uint32_t>>& loops, std::size_t upTo, const HolePatchOptions& o,
+                const std::function<bool(const Triangle&)>& admissible = {}) {
     std::vector<std::vector<std::uint32_t>> failed;
-    closeSmallOnce(local, loops, upTo, o, failed);
+    closeSmallOnce(local, loops, upTo, o, failed, admissible);
+    bool dropped = false;
     for (int grow = 0; grow < 2 && !failed.empty(); ++grow) {
         if (!dropPatchFacesBeside(local, failed)) break;
+        dropped = true;
         loops = innerLoops(local);
         failed.clear();
-        closeSmallOnce(local, loops, upTo, o, failed);
+        closeSmallOnce(local, loops, upTo, o, failed, {});
     }
+    return dropped;
+}
+
+// Whether segments pq and rs cross properly (in the plane).
+bool crosses(const Eigen::Vector2f& p, const Eigen::Vector2f& q, const Eigen::Vector2f& r, const Eigen::Vector2f& s) {
+    auto side = [](const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& c) {
+        const float x = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+        return (x > 0) - (x < 0);
+    };
+    return side(p, q, r) * side(p, q, s) < 0 && side(r, s, p) * side(r, s, q) < 0;
+}
+
+// A loop longer than `maxPiece` cut by chords into pieces of at most that many edges, for the
+// minimum-area closing, whose cost grows with the cube of the loop's length (a 400-edge loop:
+// 10 million sub-chains). Each chord is the shortest between two vertices at least a quarter
+// of the loop apart that is no edge yet and, projected onto the loop's plane, crosses no loop
+// edge and has its middle inside the loop (so on a non-convex hole it does not leave the hole).
+// The closing's faces are only the start: the new points go in and flips follow, so the chord
+// need not be an edge of the final patch. A loop with no such chord stays whole.
+std::vector<std::vector<std::uint32_t>> cutByChords(const Local& local, const std::vector<std::uint32_t>& loop,
+                                                    const FittedPlane& plane, std::size_t maxPiece) {
+    std::vector<std::vector<std::uint32_t>> pieces, work{loop};
+    if (loop.size() <= maxPiece) return work;
+    // Edges among the loop's vertices (a chord must not be one).
+    std::vector<std::uint8_t> onLoop(local.pts.size(), 0);
+    for (std::uint32_t v : loop) onLoop[v] = 1;
+    std::vector<std::uint64_t> edges;
+    for (const Triangle& t : local.faces)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+            if (onLoop[a] && onLoop[b]) edges.push_back((std::uint64_t{std::min(a, b)} << 32) | std::max(a, b));
+        }
+    std::sort(edges.begin(), edges.end());
+    auto isEdge = [&](std::uint32_t a, std::uint32_t b) {
+        return std::binary_search(edges.begin(), edges.end(), (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b));
+    };
+    while (!work.empty()) {
+        std::vector<std::uint32_t> l = std::move(work.back());
+        work.pop_back();
+        const std::size_t m = l.size();
+        if (m <= maxPiece) {
+            pieces.push_back(std::move(l));
+            continue;
+        }
+        std::vector<Eigen::Vector3f> pos;
+        for (std::uint32_t v : l) pos.push_back(local.pts[v]);
+        std::vector<Eigen::Vector2f> q;
+        for (const Eigen::Vector3f& p : pos) q.push_back(plane.project(p));
+        std::vector<std::pair<float, std::pair<std::uint32_t, std::uint32_t>>> candidates;
+        for (std::size_t i = 0; i < m; ++i)
+            for (std::size_t d = m / 4; d <= m / 2; ++d) {
+                const std::size_t j = (i + d) % m;
+                if (l[i] != l[j]) candidates.push_back({(pos[i] - pos[j]).squaredNorm(), {std::uint32_t(i), std::uint32_t(j)}});
+            }
+        std::sort(candidates.begin(), candidates.end());
+        auto inside = [&](const Eigen::Vector2f& p) {  // even-odd
+            bool in = false;
+            for (std::size_t e = 0; e < m; ++e) {
+                const Eigen::Vector2f& a = q[e];
+                const Eigen::Vector2f& b = q[(e + 1) % m];
+                if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x()))
+                    in = !in;
+            }
+            return in;
+        };
+        bool cut = false;
+        const std::size_t tries = std::min<std::size_t>(candidates.size(), 256);
+        for (std::size_t c = 0; c < tries && !cut; ++c) {
+            const auto [i, j] = candidates[c].second;
+            if (isEdge(l[i], l[j]) || !inside(0.5f * (q[i] + q[j]))) continue;
+            bool clear = true;
+            for (std::size_t e = 0; e < m && clear; ++e) {
+                const std::size_t f = (e + 1) % m;
+                if (e == i || e == j || f == i || f == j) continue;
+                clear = !crosses(q[i], q[j], q[e], q[f]);
+            }
+            if (!clear) continue;
+            std::vector<std::uint32_t> first, second;
+            for (std::size_t k = i;; k = (k + 1) % m) {
+                first.push_back(l[k]);
+                if (k == j) break;
+            }
+            for (std::size_t k = j;; k = (k + 1) % m) {
+                second.push_back(l[k]);
+                if (k == i) break;
+            }
+            work.push_back(std::move(first));
+            work.push_back(std::move(second));
+            cut = true;
+        }
+        if (!cut) pieces.push_back(std::move(l));
+    }
+    return pieces;
+}
+
+// Whether every edge of `loop` still has a face on one side only (an earlier loop's closing
+// can have closed this one too, where it took out patch faces and closed the larger gap).
+bool stillOpen(const Local& local, const std::vector<std::uint32_t>& loop) {
+    std::vector<std::uint8_t> onLoop(local.pts.size(), 0);
+    for (std::uint32_t v : loop) onLoop[v] = 1;
+    std::vector<std::uint64_t> half;
+    for (const Triangle& t : local.faces)
+        for (int k = 0; k < 3; ++k)
+            if (onLoop[t[k]] && onLoop[t[(k + 1) % 3]]) half.push_back((std::uint64_t{t[k]} << 32) | t[(k + 1) % 3]);
+    std::sort(half.begin(), half.end());
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+        const std::uint32_t a = loop[i], b = loop[(i + 1) % loop.size()];
+        const bool ab = std::binary_search(half.begin(), half.end(), (std::uint64_t{a} << 32) | b);
+        const bool ba = std::binary_search(half.begin(), half.end(), (std::uint64_t{b} << 32) | a);
+        if (ab == ba) return false;
+    }
+    return true;
+}
+
+// Whether a face of the closing (from `region` on) with a vertex of the mesh cuts one of the
+// faces before it (the mesh's about the hole, earlier rounds'), those that share a vertex
+// with it included (patch_obstacles.h).
+bool closingCuts(const Local& local, std::size_t region, float l) {
+    const std::vector<Triangle> fixed(local.faces.begin(), local.faces.begin() + static_cast<std::ptrdiff_t>(region));
+    const std::vector<Eigen::Vector3f> up = faceNormals(local);
+    const PatchObstacles obstacles(local.pts, up, fixed, 2.f * l);
+    for (std::size_t f = region; f < local.faces.size(); ++f) {
+        const Triangle& t = local.faces[f];
+        if (local.global[t[0]] == kNone && local.global[t[1]] == kNone && local.global[t[2]] == kNone) continue;
+        if (obstacles.cuts(t, false)) return true;
+    }
+    return false;
+}
+
+// Whether the faces from `region` on all turn counter-clockwise in `uv`.
+bool turnsAllOneWay(const Local& local, const std::vector<Eigen::Vector2f>& uv, std::size_t region) {
+    for (std::size_t f = region; f < local.faces.size(); ++f) {
+        const Triangle& t = local.faces[f];
+        const Eigen::Vector2f a = uv[t[0]], b = uv[t[1]], c = uv[t[2]];
+        if (!((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x() > 0)) return false;
+    }
+    return true;
+}
+
+// The plane a hole's patch is a height field over: through the loop's centre, normal to the
+// mean of the surface's normals along it (zero where not known, as at a crease's points). On
+// a curved part (a hole over a pot's rounded break) the least-squares plane of the border can
+// stand on its edge, and the patch folds in it; the normals' mean does not.
+FittedPlane patchPlane(const std::vector<Eigen::Vector3f>& pos, const std::vector<Eigen::Vector3f>& normals) {
+    FittedPlane plane = fitPlane(pos);
+    Eigen::Vector3f n = Eigen::Vector3f::Zero();
+    for (const Eigen::Vector3f& x : normals) n += x;
+    if (n.squaredNorm() == 0) return plane;
+    n.normalize();
+    plane.normal = n;
+    plane.u = (std::abs(n.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitY()).cross(n).normalized();
+    plane.v = n.cross(plane.u);
+    return plane;
+}
+
+// Twice the signed area of a loop in the plane, and whether it is simple there (no two
+// edges cross: then every loop triangulation of faces that all turn its way is a plane one).
+std::pair<double, bool> planeLoop(const std::vector<Eigen::Vector2f>& q) {
+    const std::size_t m = q.size();
+    double area = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+        const Eigen::Vector2f& a = q[i];
+        const Eigen::Vector2f& b = q[(i + 1) % m];
+        area += static_cast<double>(a.x()) * b.y() - static_cast<double>(b.x()) * a.y();
+    }
+    for (std::size_t i = 0; i < m; ++i)
+        for (std::size_t j = i + 2; j < m; ++j) {
+            if (i == 0 && j == m - 1) continue;
+            if (crosses(q[i], q[(i + 1) % m], q[j], q[(j + 1) % m])) return {area, false};
+        }
+    return {area, true};
+}
+
+// The loop turned to run against the faces beside it (as closeLoops turns it), so that its
+// patch's faces run its way.
+std::vector<std::uint32_t> againstTheFaces(const Local& local, std::vector<std::uint32_t> loop) {
+    std::vector<std::uint8_t> onLoop(local.pts.size(), 0);
+    for (std::uint32_t v : loop) onLoop[v] = 1;
+    std::vector<std::uint64_t> half;
+    for (const Triangle& t : local.faces)
+        for (int k = 0; k < 3; ++k)
+            if (onLoop[t[k]] && onLoop[t[(k + 1) % 3]]) half.push_back((std::uint64_t{t[k]} << 32) | t[(k + 1) % 3]);
+    std::sort(half.begin(), half.end());
+    std::size_t forward = 0, backward = 0;
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+        const std::uint32_t a = loop[i], b = loop[(i + 1) % loop.size()];
+        forward += std::binary_search(half.begin(), half.end(), (std::uint64_t{b} << 32) | a) ? 1 : 0;
+        backward += std::binary_search(half.begin(), half.end(), (std::uint64_t{a} << 32) | b) ? 1 : 0;
+    }
+    if (backward > forward) std::reverse(loop.begin(), loop.end());
+    return loop;
+}
+
+// One round (steps (2)-(6)): each loop coupled, its border closed by loop triangulation (cut by
+// chords first when long), and its new points put into that closing by splits and Delaunay
+// flips restricted to it (patch_insertion.h). Returns whether any loop was closed. What is
+// still open afterwards (a loop no patch of proper faces closes; across a sharp edge the
+// crease's other side) is the next round's.
+bool fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loops, const HolePatchOptions& o) {
+    const std::vector<Eigen::Vector3f> surfaceNormal = faceNormals(local);
+    const std::vector<Eigen::Vector3f> curveNormal =
+        !o.coupling.curve.follow ? std::vector<Eigen::Vector3f>{}
+                                 : coherentNormals(local, surfaceNormal, o.coupling.curve.maxFanDegrees);
+    PatchInsertionOptions po;
+    po.minShape = o.minFaceShape;
+    bool progressed = false;
+    for (std::size_t li = 0; li < loops.size(); ++li) {
+        const std::vector<std::uint32_t>& loop = loops[li];
+        if (li > 0 && !stillOpen(local, loop)) continue;
+        std::vector<Eigen::Vector3f> pos;
+        for (std::uint32_t v : loop) pos.push_back(local.pts[v]);
+        // The surface's normals along the loop, for the couple curves (zero: not trusted).
+        std::vector<Eigen::Vector3f> nrm;
+        if (!curveNormal.empty())
+            for (std::uint32_t v : loop) nrm.push_back(curveNormal[v]);
+        const CouplingResult c = couplePoints(pos, o.coupling, nrm);
+        std::vector<std::uint32_t> ids;
+        for (const Eigen::Vector3f& p : c.newPoints) ids.push_back(local.add(p, kNone, true));
+        // One new point (a small hole): its star, where that is a fair patch (no face turned
+        // over against the surface, none folding by more than 120 degrees).
+        if (ids.size() == 1 && fanTo(local, loop, ids[0], o.minFaceShape, -0.5f, &surfaceNormal)) {
+            progressed = true;
+            continue;
+        }
+        // The closing in the plane of the surface's mean normal when the loop is simple there:
+        // only faces that turn the loop's way, so the patch is a plane triangulation and the
+        // points go in without folds. Else in space.
+        const std::vector<std::uint32_t> oriented = againstTheFaces(local, loop);
+        std::vector<Eigen::Vector3f> opos, onrm;
+        // (The mesh's normals only: a crease's points have the other side's patch about them.)
+        for (std::uint32_t v : oriented)
+            opos.push_back(local.pts[v]), onrm.push_back(local.global[v] != kNone ? surfaceNormal[v] : Eigen::Vector3f::Zero());
+        const FittedPlane plane = patchPlane(opos, onrm);
+        std::vector<Eigen::Vector2f> q;
+        for (const Eigen::Vector3f& x : opos) q.push_back(plane.project(x));
+        const auto [area, simple] = planeLoop(q);
+        std::vector<Eigen::Vector2f> uv(local.pts.size());
+        for (std::size_t v = 0; v < uv.size(); ++v) uv[v] = plane.project(local.pts[v]);
+        if (area < 0)
+            for (auto& x : uv) x.y() = -x.y();
+        std::function<bool(const Triangle&)> turnsItsWay;
+        if (simple && area != 0 && !ids.empty())
+            turnsItsWay = [&uv](const Triangle& t) {
+                const Eigen::Vector2f e1 = uv[t[1]] - uv[t[0]], e2 = uv[t[2]] - uv[t[0]];
+                return e1.x() * e2.y() - e1.y() * e2.x() > 0;
+            };
+        const std::size_t before = local.faces.size(), pointsBefore = local.pts.size();
+        const std::vector<Triangle> facesBefore = turnsItsWay ? local.faces : std::vector<Triangle>{};
+        std::vector<std::vector<std::uint32_t>> pieces = cutByChords(local, oriented, plane, o.closePieceUpTo);
+        bool dropped = closeSmall(local, pieces, o.finalCloseUpTo, o, turnsItsWay);
+        bool inPlane = static_cast<bool>(turnsItsWay);
+        if (inPlane && closingCuts(local, before, c.meanEdgeLength)) {
+            // Where the surroundings fold in the plane (a ragged border on a coarse mesh, a
+            // spike), a face that turns the loop's way there can pass under them: closed
+            // again in space, as a loop without new points is.
+            local.faces = facesBefore;
+            local.pts.resize(pointsBefore), local.global.resize(pointsBefore), local.fillable.resize(pointsBefore);
+            uv.resize(pointsBefore);
+            pieces = cutByChords(local, oriented, plane, o.closePieceUpTo);
+            dropped = closeSmall(local, pieces, o.finalCloseUpTo, o);
+            inPlane = false;
+        }
+        if (!pieces.empty() && !dropped) {
+            // Not closed: the pieces closed so far stay (the rest is a smaller loop of the next
+            // round), and the new points are put in the next round, coupled again.
+            progressed = progressed || local.faces.size() > before;
+            continue;
+        }
+        progressed = true;
+        if (ids.empty() || !pieces.empty()) continue;
+        const std::size_t region = dropped ? local.collar : before;
+        for (std::size_t v = uv.size(); v < local.pts.size(); ++v) {  // a fan's centre (fanFromCentre)
+            uv.push_back(plane.project(local.pts[v]));
+            if (area < 0) uv.back().y() = -uv.back().y();
+        }
+        const bool planar = inPlane && turnsAllOneWay(local, uv, region);
+        po.minBorderGap = 0.25 * c.meanEdgeLength;
+        insertIntoPatch(local.pts, planar ? std::span<const Eigen::Vector2f>(uv) : std::span<const Eigen::Vector2f>(),
+                            local.faces, region, ids, po);
+        // Faces left between border vertices only that span more than 1.5 l (the closing's,
+        // where the sphere rule kept the new points off a stretch of the border): their
+        // centre goes in as one more new point, which smoothing and fairing then move onto the
+        // surface, where the face would stay a flat chord across it.
+        std::vector<std::uint32_t> extra;
+        const float reach = 1.5f * c.meanEdgeLength;
+        for (std::size_t f = region; f < local.faces.size(); ++f) {
+            const Triangle& t = local.faces[f];
+            if (local.global[t[0]] == kNone || local.global[t[1]] == kNone || local.global[t[2]] == kNone) continue;
+            float longest = 0;
+            for (int k = 0; k < 3; ++k) longest = std::max(longest, (local.pts[t[k]] - local.pts[t[(k + 1) % 3]]).norm());
+            if (longest <= reach) continue;
+            const Eigen::Vector3f centre = (local.pts[t[0]] + local.pts[t[1]] + local.pts[t[2]]) / 3.f;
+            const Eigen::Vector2f at = (uv[t[0]] + uv[t[1]] + uv[t[2]]) / 3.f;
+            extra.push_back(local.add(centre, kNone, true));
+            uv.push_back(at);
+        }
+        if (!extra.empty())
+            insertIntoPatch(local.pts, planar ? std::span<const Eigen::Vector2f>(uv) : std::span<const Eigen::Vector2f>(),
+                            local.faces, region, extra, po);
+    }
+    return progressed;
 }
 
 }  // namespace
@@ -697,7 +772,7 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     bool progressed = true;
     for (int round = 0; round < o.maxRounds && progressed && !loops.empty(); ++round) {
         ++out.rounds;
-        progressed = fillRound(local, loops, o) > 0;
+        progressed = fillRound(local, loops, o);
         if (!progressed) break;
         loops = innerLoops(local), current = true;
         closeSmall(local, loops, o.closeGapsUpTo, o);
@@ -731,7 +806,17 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     // One adjacency for both (the faces do not change any more).
     const Adjacency adj = adjacency(local.pts.size(), local.faces);
     laplacianSmooth(local.pts, local.faces, adj, free, o.smoothingIterations);
-    if (o.fair) fairBiLaplacian(local.pts, local.faces, adj, free, o.fairScreening);
+    if (o.fair) {
+        // Next to a crease carried across, the new points stay where smoothing put them: the
+        // bi-Laplacian reaches over the fixed crease to the other side's points and rounds the
+        // sharp edge off (the ball across the knife's edge: 0.052 mm faired, 0.008 smoothed).
+        std::vector<std::uint8_t> fairFree = free;
+        if (!crease.empty())
+            for (const Triangle& t : local.faces)
+                for (int k = 0; k < 3; ++k)
+                    if (t[k] < crease.size() && crease[t[k]]) fairFree[t[(k + 1) % 3]] = fairFree[t[(k + 2) % 3]] = 0;
+        fairBiLaplacian(local.pts, local.faces, adj, fairFree, o.fairScreening);
+    }
 
     // New points that no face took are dropped (they would be isolated vertices).
     std::vector<std::uint8_t> used(local.pts.size(), 0);

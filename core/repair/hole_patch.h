@@ -35,12 +35,12 @@ namespace lithoscan {
 
 struct HolePatchOptions {
     CouplingOptions coupling;
-    std::size_t k = 12;              // neighbours per point for the rings
-    float mu = 2.8f;                 // sphere of influence, in units of l (reconstruction's mu)
-    float maxSectorDegrees = 150.f;  // as in reconstruction
     std::size_t closeGapsUpTo = 12;  // gaps of at most this many edges: loop triangulation after each round
     int maxRounds = 8;               // rounds of coupling and triangulation of what is left open
     std::size_t finalCloseUpTo = 400;  // after the rounds: minimum-area closing of gaps up to this
+    // A hole's border longer than this is cut by chords into pieces of at most this many edges
+    // before its minimum-area closing (whose cost grows with the cube of the length).
+    std::size_t closePieceUpTo = 64;
     // No face is emitted whose twice area is below this times its longest edge squared (the
     // rings' proposals and the closing alike: mesh/loop_triangulation.h).
     double minFaceShape = 1e-3;
