@@ -298,7 +298,7 @@ bool fanFromCentre(Local& local, const std::vector<std::uint32_t>& loop, double 
 // any patch does. Removes the loops it closed from `loops`.
 void closeSmallOnce(Local& local, std::vector<std::vector<std::uint32_t>>& loops, std::size_t upTo,
                     const HolePatchOptions& o, std::vector<std::vector<std::uint32_t>>& failed,
-                    const std::function<bool(const Triangle&)>& admissible) {
+                    const std::function<bool(const Triangle&)>& admissible, bool strict = false) {
     std::vector<std::vector<std::uint32_t>> small, rest;
     double edges = 0, length = 0;
     for (auto& l : loops) {
@@ -348,11 +348,11 @@ void closeSmallOnce(Local& local, std::vector<std::vector<std::uint32_t>>& loops
             up = faceNormals(local);
             obstacles.emplace(local.pts, up, fixed, static_cast<float>(2.0 * length / edges));
         }
-        // Faces that share a vertex with t are not tested: the fold test sees those across
-        // the loop's edges, and the rest meet t at a loop corner, inside which the patch lies
-        // (16 % fewer instructions on the punched knife; the spike test and the bench's
-        // intersecting pairs unchanged).
-        return obstacles->cuts(t, true);
+        // Faces that share a vertex with t are not tested (unless `strict`): the fold test
+        // sees those across the loop's edges, and the rest meet t at a loop corner, inside
+        // which the patch lies (16 % fewer instructions on the punched knife; the spike test
+        // and the bench's intersecting pairs unchanged).
+        return obstacles->cuts(t, !strict);
     };
     LoopTriangulationOptions lo;
     lo.minShape = o.minFaceShape;
@@ -519,11 +519,38 @@ bool stillOpen(const Local& local, const std::vector<std::uint32_t>& loop) {
     return true;
 }
 
+// The faces before `region` (the mesh's about the hole, earlier rounds') that a patch face
+// could pass under: those not facing the patch plane's way within 60 degrees (steep or
+// folded in it: a ragged border of a coarse mesh, the other side of a thin blade) and those
+// at a border vertex whose fan spans less than 90 degrees (a spike into the hole). Elsewhere
+// the surroundings lie flat beside the patch in the plane and a patch face cannot reach
+// under them; testing only these keeps the obstacle test off most holes.
+std::vector<Triangle> suspectFaces(const Local& local, std::size_t region, const Eigen::Vector3f& up) {
+    std::vector<float> fan(local.pts.size(), 0.f);
+    for (std::size_t f = 0; f < region; ++f) {
+        const Triangle& t = local.faces[f];
+        for (int k = 0; k < 3; ++k) {
+            const Eigen::Vector3f a = local.pts[t[(k + 1) % 3]] - local.pts[t[k]], b = local.pts[t[(k + 2) % 3]] - local.pts[t[k]];
+            fan[t[k]] += std::atan2(a.cross(b).norm(), a.dot(b));
+        }
+    }
+    std::vector<Triangle> out;
+    for (std::size_t f = 0; f < region; ++f) {
+        const Triangle& t = local.faces[f];
+        const Eigen::Vector3f n = (local.pts[t[1]] - local.pts[t[0]]).cross(local.pts[t[2]] - local.pts[t[0]]);
+        bool suspect = !(n.dot(up) > 0.5f * n.norm());
+        for (int k = 0; k < 3 && !suspect; ++k) suspect = local.fillable[t[k]] && fan[t[k]] < 1.5708f;
+        if (suspect) out.push_back(t);
+    }
+    return out;
+}
+
 // Whether a face of the closing (from `region` on) with a vertex of the mesh cuts one of the
 // faces before it (the mesh's about the hole, earlier rounds'), those that share a vertex
 // with it included (patch_obstacles.h).
-bool closingCuts(const Local& local, std::size_t region, float l) {
-    const std::vector<Triangle> fixed(local.faces.begin(), local.faces.begin() + static_cast<std::ptrdiff_t>(region));
+bool closingCuts(const Local& local, std::size_t region, float l, const Eigen::Vector3f& side) {
+    const std::vector<Triangle> fixed = suspectFaces(local, region, side);
+    if (fixed.empty()) return false;
     const std::vector<Eigen::Vector3f> up = faceNormals(local);
     const PatchObstacles obstacles(local.pts, up, fixed, 2.f * l);
     for (std::size_t f = region; f < local.faces.size(); ++f) {
@@ -532,6 +559,57 @@ bool closingCuts(const Local& local, std::size_t region, float l) {
         if (obstacles.cuts(t, false)) return true;
     }
     return false;
+}
+
+// The patch's faces (from `region` on) with a vertex of the mesh that cut a face before them,
+// and the patch faces across their edges, taken out, and the gaps closed again by loop
+// triangulation with every obstacle tested (strict): the splits and flips compare faces only
+// with their neighbours, and a spike of the border (a face of the mesh reaching into the
+// hole between two border vertices) can end under a patch face that spans it.
+void replaceFacesThatCut(Local& local, std::size_t region, float l, const Eigen::Vector3f& side, const HolePatchOptions& o) {
+    std::vector<std::uint8_t> out(local.faces.size(), 0);
+    {
+        const std::vector<Triangle> fixed = suspectFaces(local, region, side);
+        if (fixed.empty()) return;
+        const std::vector<Eigen::Vector3f> up = faceNormals(local);
+        const PatchObstacles obstacles(local.pts, up, fixed, 2.f * l);
+        bool any = false;
+        for (std::size_t f = region; f < local.faces.size(); ++f) {
+            const Triangle& t = local.faces[f];
+            if (local.global[t[0]] == kNone && local.global[t[1]] == kNone && local.global[t[2]] == kNone) continue;
+            if (obstacles.cuts(t, false)) out[f] = 1, any = true;
+        }
+        if (!any) return;
+    }
+    // The faces across their edges too: the gap then has room for faces to the spike's tip.
+    std::vector<std::uint64_t> edges;
+    std::vector<std::uint8_t> touched(local.pts.size(), 0);
+    for (std::size_t f = region; f < local.faces.size(); ++f)
+        if (out[f])
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t a = local.faces[f][k], b = local.faces[f][(k + 1) % 3];
+                edges.push_back((std::uint64_t{std::min(a, b)} << 32) | std::max(a, b));
+            }
+    std::sort(edges.begin(), edges.end());
+    for (std::size_t f = region; f < local.faces.size(); ++f)
+        for (int k = 0; k < 3 && !out[f]; ++k) {
+            const std::uint32_t a = local.faces[f][k], b = local.faces[f][(k + 1) % 3];
+            if (std::binary_search(edges.begin(), edges.end(), (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b))) out[f] = 2;
+        }
+    std::size_t kept = region;
+    for (std::size_t f = region; f < local.faces.size(); ++f) {
+        if (out[f])
+            for (std::uint32_t v : local.faces[f]) touched[v] = 1;
+        else
+            local.faces[kept++] = local.faces[f];
+    }
+    local.faces.resize(kept);
+    std::vector<std::vector<std::uint32_t>> gaps;
+    for (auto& loop : innerLoops(local))
+        if (std::any_of(loop.begin(), loop.end(), [&](std::uint32_t v) { return touched[v] != 0; })) gaps.push_back(std::move(loop));
+    std::vector<std::vector<std::uint32_t>> failed;
+    closeSmallOnce(local, gaps, o.finalCloseUpTo, o, failed, {}, true);
+    if (!gaps.empty()) closeSmall(local, gaps, o.finalCloseUpTo, o);
 }
 
 // Whether the faces from `region` on all turn counter-clockwise in `uv`.
@@ -656,7 +734,7 @@ bool fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loop
         std::vector<std::vector<std::uint32_t>> pieces = cutByChords(local, oriented, plane, o.closePieceUpTo);
         bool dropped = closeSmall(local, pieces, o.finalCloseUpTo, o, turnsItsWay);
         bool inPlane = static_cast<bool>(turnsItsWay);
-        if (inPlane && closingCuts(local, before, c.meanEdgeLength)) {
+        if (inPlane && closingCuts(local, before, c.meanEdgeLength, plane.normal)) {
             // Where the surroundings fold in the plane (a ragged border on a coarse mesh, a
             // spike), a face that turns the loop's way there can pass under them: closed
             // again in space, as a loop without new points is.
@@ -682,8 +760,9 @@ bool fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loop
         }
         const bool planar = inPlane && turnsAllOneWay(local, uv, region);
         po.minBorderGap = 0.25 * c.meanEdgeLength;
-        insertIntoPatch(local.pts, planar ? std::span<const Eigen::Vector2f>(uv) : std::span<const Eigen::Vector2f>(),
-                            local.faces, region, ids, po);
+        po.inPlane = planar;
+        po.cell = c.meanEdgeLength;
+        insertIntoPatch(local.pts, uv, local.faces, region, ids, po);
         // Faces left between border vertices only that span more than 1.5 l (the closing's,
         // where the sphere rule kept the new points off a stretch of the border): their
         // centre goes in as one more new point, which smoothing and fairing then move onto the
@@ -702,8 +781,8 @@ bool fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loop
             uv.push_back(at);
         }
         if (!extra.empty())
-            insertIntoPatch(local.pts, planar ? std::span<const Eigen::Vector2f>(uv) : std::span<const Eigen::Vector2f>(),
-                            local.faces, region, extra, po);
+            insertIntoPatch(local.pts, uv, local.faces, region, extra, po);
+        replaceFacesThatCut(local, region, c.meanEdgeLength, plane.normal, o);
     }
     return progressed;
 }

@@ -23,6 +23,11 @@ struct Patch {
     // there (empty: work in space only). Then every split and flip keeps each face's turn in
     // the plane, so no face can fold over another, however curved the surface.
     std::span<const Eigen::Vector2f> uv;
+    // Where to start a walk: per cell of `hint` (the points in the hole's plane), a face made
+    // there lately (it may have been split or flipped since: still a face nearby).
+    std::span<const Eigen::Vector2f> hint;
+    float inverseCell = 0;
+    HalfEdgeTable recent{64};
     std::vector<Triangle>& faces;
     std::size_t regionStart;
     const PatchInsertionOptions& o;
@@ -32,11 +37,18 @@ struct Patch {
 
     Patch(std::span<const Eigen::Vector3f> p, std::span<const Eigen::Vector2f> plane, std::vector<Triangle>& f,
           std::size_t start, const PatchInsertionOptions& opt)
-        : pts(p), uv(plane), faces(f), regionStart(start), o(opt), table(3 * f.size() + 64) {
+        : pts(p), uv(opt.inPlane ? plane : std::span<const Eigen::Vector2f>()), hint(plane),
+          inverseCell(opt.cell > 0 && !plane.empty() ? 1.f / static_cast<float>(opt.cell) : 0.f), faces(f),
+          regionStart(start), o(opt), table(3 * f.size() + 64) {
         for (std::uint32_t i = 0; i < faces.size(); ++i) link(i);
     }
 
     Eigen::Vector3d at(std::uint32_t v) const { return pts[v].cast<double>(); }
+    std::uint64_t cellOf(std::uint32_t v) const {
+        const auto x = static_cast<std::int32_t>(std::floor(hint[v].x() * inverseCell));
+        const auto y = static_cast<std::int32_t>(std::floor(hint[v].y() * inverseCell));
+        return halfEdgeKey(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y));
+    }
     Eigen::Vector3d normal(const Triangle& t) const { return (at(t[1]) - at(t[0])).cross(at(t[2]) - at(t[0])); }
     // The patch face running a -> b, or kNoFace (none, or one of the mesh's).
     std::uint32_t patchFace(std::uint32_t a, std::uint32_t b) const {
@@ -50,9 +62,13 @@ struct Patch {
         const Triangle& t = faces[f];
         for (int k = 0; k < 3; ++k) table.assign(halfEdgeKey(t[k], t[(k + 1) % 3]), f);
     }
+    // Only the half-edges still f's (a flip hands one of them to the other face first).
     void unlink(std::uint32_t f) {
         const Triangle& t = faces[f];
-        for (int k = 0; k < 3; ++k) table.erase(halfEdgeKey(t[k], t[(k + 1) % 3]));
+        for (int k = 0; k < 3; ++k) {
+            const std::uint64_t key = halfEdgeKey(t[k], t[(k + 1) % 3]);
+            if (const std::uint32_t* at = table.find(key); at && *at == f) table.erase(key);
+        }
     }
     void set(std::uint32_t f, const Triangle& t) {
         unlink(f);
@@ -162,8 +178,9 @@ bool flipIfNotDelaunay(Patch& P, std::uint32_t a, std::uint32_t b) {
     if (!P.uv.empty() && (P.turn(t1) <= 0 || P.turn(t2) <= 0)) return false;  // the quad is not convex in the plane
     if (n3.dot(mean) <= 0 || n4.dot(mean) <= 0) return false;
     if (P.uv.empty() && n3.dot(n4) < std::min(n1.dot(n2), P.o.minFlipCos)) return false;
-    P.set(f1, t1);
-    P.set(f2, t2);
+    P.unlink(f1), P.unlink(f2);
+    P.faces[f1] = t1, P.faces[f2] = t2;
+    P.link(f1), P.link(f2);
     ++P.flips;
     push(P, a, d), push(P, d, b), push(P, b, c), push(P, c, a);
     return true;
@@ -254,6 +271,8 @@ PatchInsertionReport insertIntoPatch(std::span<const Eigen::Vector3f> points, st
     delaunayFlips(P);
     std::uint32_t start = static_cast<std::uint32_t>(regionStart);
     for (std::uint32_t v : insert) {
+        if (P.inverseCell > 0)
+            if (const std::uint32_t* near = P.recent.find(P.cellOf(v)); near && *near < faces.size()) start = *near;
         const std::uint32_t f = locatePoint(P, v, start);
         const std::uint32_t made = f == kNoFace ? kNoFace : insertPoint(P, f, v);
         if (made == kNoFace) {
@@ -262,6 +281,7 @@ PatchInsertionReport insertIntoPatch(std::span<const Eigen::Vector3f> points, st
         }
         ++report.inserted;
         start = made;
+        if (P.inverseCell > 0) P.recent.assign(P.cellOf(v), made);
         delaunayFlips(P);
     }
     report.flips = P.flips;

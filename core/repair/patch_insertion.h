@@ -45,6 +45,13 @@ struct PatchInsertionOptions {
     // they were bent before, whichever is more: on a curved patch the other diagonal is a
     // different surface, and Delaunay angles alone would take a crease for a better edge.
     double minFlipCos = 0.7;
+    // Whether the patch is a plane triangulation in `plane` (every face counter-clockwise):
+    // then points are located, and splits and flips checked, there, so no face folds. Else
+    // in space, each new face facing within 90 degrees of the face it replaces.
+    bool inPlane = true;
+    // Cell size (mm) of the grid over `plane` that gives each walk a start near its point,
+    // a face made lately in the point's cell (0: the last point's face).
+    double cell = 0;
 };
 
 struct PatchInsertionReport {
@@ -56,9 +63,7 @@ struct PatchInsertionReport {
 // Inserts `insert` (indices into `points`, in that order) into the faces from `regionStart`
 // on, with flips after each, after first flipping the patch as it is to Delaunay. The points
 // that could not be put in are in no face afterwards. `plane`: the points projected onto the
-// hole's plane, given when every patch face turns counter-clockwise there (patchIsPlanar):
-// points are then located, and splits and flips checked, in the plane, so no face folds. Empty:
-// in space, each new face facing within 90 degrees of the face it replaces.
+// hole's plane (see inPlane and cell).
 PatchInsertionReport insertIntoPatch(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector2f> plane,
                                      std::vector<Triangle>& faces, std::size_t regionStart,
                                      std::span<const std::uint32_t> insert, const PatchInsertionOptions& options = {});
