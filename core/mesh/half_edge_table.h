@@ -22,10 +22,10 @@ public:
     }
     // Keeps the first value given for a key.
     void insert(std::uint64_t k, std::uint32_t v) {
+        if (contains(k)) return;  // (it may lie past a tombstone, where the probe below stops)
         if (2 * (used_ + 1) > key_.size()) grow();
         std::size_t s = slot(k);
-        while (key_[s] != kEmpty && key_[s] != kDead && key_[s] != k) s = (s + 1) & (key_.size() - 1);
-        if (key_[s] == k) return;
+        while (key_[s] != kEmpty && key_[s] != kDead) s = (s + 1) & (key_.size() - 1);
         if (key_[s] == kEmpty) ++used_;
         key_[s] = k;
         value_[s] = v;

@@ -284,6 +284,11 @@ PatchInsertionReport insertIntoPatch(std::span<const Eigen::Vector3f> points, st
         if (P.inverseCell > 0) P.recent.assign(P.cellOf(v), made);
         delaunayFlips(P);
     }
+    // A last pass over every inner edge: an edge a refused flip (a sliver, a bend) left
+    // behind can be flippable now that its neighbours changed.
+    for (std::size_t f = regionStart; f < faces.size(); ++f)
+        for (int k = 0; k < 3; ++k) push(P, faces[f][k], faces[f][(k + 1) % 3]);
+    delaunayFlips(P);
     report.flips = P.flips;
     return report;
 }
