@@ -358,7 +358,11 @@ void closeSmallOnce(Local& local, std::vector<std::vector<std::uint32_t>>& loops
     lo.minShape = o.minFaceShape;
     lo.maxEdges = upTo;
     lo.admissible = admissible;
-    const LoopClosingReport r = closeLoops(local.pts, local.faces, small, cuts, lo);
+    // A closing held to the loop's plane (admissible) lies inside the loop there, clear of
+    // the surroundings that lie flat beside it; those that do not are tested after it
+    // (closingCuts), so it needs no obstacle test of its own.
+    const LoopClosingReport r =
+        admissible ? closeLoops(local.pts, local.faces, small, {}, lo) : closeLoops(local.pts, local.faces, small, cuts, lo);
     for (std::size_t i : r.open)
         if (!splitAcrossFlatGap(local, small[i], o.minFaceShape) && !fanFromCentre(local, small[i], o.minFaceShape)) {
             failed.push_back(small[i]);
@@ -710,15 +714,6 @@ bool fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loop
         // The closing in the plane of the surface's mean normal when the loop is simple there:
         // only faces that turn the loop's way, so the patch is a plane triangulation and the
         // points go in without folds. Else in space.
-        if (ids.empty() && loop.size() <= o.closePieceUpTo) {
-            // No points to put in, and short: closed in space as it is (most punched holes),
-            // without the plane.
-            std::vector<std::vector<std::uint32_t>> single{loop};
-            const std::size_t faces = local.faces.size();
-            const bool dropped = closeSmall(local, single, o.finalCloseUpTo, o);
-            progressed = progressed || dropped || single.empty() || local.faces.size() > faces;
-            continue;
-        }
         const std::vector<std::uint32_t> oriented = againstTheFaces(local, loop);
         std::vector<Eigen::Vector3f> opos, onrm;
         // (The mesh's normals only: a crease's points have the other side's patch about them.)
@@ -733,7 +728,7 @@ bool fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loop
         if (area < 0)
             for (auto& x : uv) x.y() = -x.y();
         std::function<bool(const Triangle&)> turnsItsWay;
-        if (simple && area != 0 && !ids.empty())
+        if (simple && area != 0)
             turnsItsWay = [&uv](const Triangle& t) {
                 const Eigen::Vector2f e1 = uv[t[1]] - uv[t[0]], e2 = uv[t[2]] - uv[t[0]];
                 return e1.x() * e2.y() - e1.y() * e2.x() > 0;
