@@ -534,6 +534,7 @@ std::vector<Triangle> suspectFaces(const Local& local, std::size_t region, const
     for (std::size_t f = 0; f < region; ++f) {
         const Triangle& t = local.faces[f];
         for (int k = 0; k < 3; ++k) {
+            if (!local.fillable[t[k]]) continue;  // only border vertices can be a spike's tip
             const Eigen::Vector3f a = local.pts[t[(k + 1) % 3]] - local.pts[t[k]], b = local.pts[t[(k + 2) % 3]] - local.pts[t[k]];
             fan[t[k]] += std::atan2(a.cross(b).norm(), a.dot(b));
         }
@@ -552,8 +553,7 @@ std::vector<Triangle> suspectFaces(const Local& local, std::size_t region, const
 // Whether a face of the closing (from `region` on) with a vertex of the mesh cuts one of the
 // faces before it (the mesh's about the hole, earlier rounds'), those that share a vertex
 // with it included (patch_obstacles.h).
-bool closingCuts(const Local& local, std::size_t region, float l, const Eigen::Vector3f& side) {
-    const std::vector<Triangle> fixed = suspectFaces(local, region, side);
+bool closingCuts(const Local& local, std::size_t region, float l, const std::vector<Triangle>& fixed) {
     if (fixed.empty()) return false;
     const std::vector<Eigen::Vector3f> up = faceNormals(local);
     const PatchObstacles obstacles(local.pts, up, fixed, 2.f * l);
@@ -570,11 +570,11 @@ bool closingCuts(const Local& local, std::size_t region, float l, const Eigen::V
 // triangulation with every obstacle tested (strict): the splits and flips compare faces only
 // with their neighbours, and a spike of the border (a face of the mesh reaching into the
 // hole between two border vertices) can end under a patch face that spans it.
-void replaceFacesThatCut(Local& local, std::size_t region, float l, const Eigen::Vector3f& side, const HolePatchOptions& o) {
+void replaceFacesThatCut(Local& local, std::size_t region, float l, const std::vector<Triangle>& fixed,
+                         const HolePatchOptions& o) {
+    if (fixed.empty()) return;
     std::vector<std::uint8_t> out(local.faces.size(), 0);
     {
-        const std::vector<Triangle> fixed = suspectFaces(local, region, side);
-        if (fixed.empty()) return;
         const std::vector<Eigen::Vector3f> up = faceNormals(local);
         const PatchObstacles obstacles(local.pts, up, fixed, 2.f * l);
         bool any = false;
@@ -738,7 +738,9 @@ bool fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loop
         std::vector<std::vector<std::uint32_t>> pieces = cutByChords(local, oriented, plane, o.closePieceUpTo);
         bool dropped = closeSmall(local, pieces, o.finalCloseUpTo, o, turnsItsWay);
         bool inPlane = static_cast<bool>(turnsItsWay);
-        if (inPlane && closingCuts(local, before, c.meanEdgeLength, plane.normal)) {
+        // The faces a patch face could pass under (the same for the closing and the points).
+        const std::vector<Triangle> suspects = suspectFaces(local, std::min(before, local.faces.size()), plane.normal);
+        if (inPlane && closingCuts(local, before, c.meanEdgeLength, suspects)) {
             // Where the surroundings fold in the plane (a ragged border on a coarse mesh, a
             // spike), a face that turns the loop's way there can pass under them: closed
             // again in space, as a loop without new points is.
@@ -786,7 +788,7 @@ bool fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loop
         }
         if (!extra.empty())
             insertIntoPatch(local.pts, uv, local.faces, region, extra, po);
-        replaceFacesThatCut(local, region, c.meanEdgeLength, plane.normal, o);
+        replaceFacesThatCut(local, region, c.meanEdgeLength, suspects, o);
     }
     return progressed;
 }
