@@ -166,10 +166,12 @@ bool flipIfNotDelaunay(Patch& P, std::uint32_t a, std::uint32_t b) {
         return x;
     };
     const std::uint32_t c = third(P.faces[f1], a, b), d = third(P.faces[f2], a, b);
-    if (c == d || P.isEdge(c, d)) return false;
+    if (c == d) return false;
+    // The angle test first: most edges tested are Delaunay already.
     const Eigen::Vector3d pa = P.at(a), pb = P.at(b), pc = P.at(c), pd = P.at(d);
     auto cot = [](const Eigen::Vector3d& u, const Eigen::Vector3d& v) { return u.dot(v) / u.cross(v).norm(); };
     if (!(cot(pa - pc, pb - pc) + cot(pa - pd, pb - pd) < -1e-9)) return false;
+    if (P.isEdge(c, d)) return false;
     const Triangle t1{a, d, c}, t2{d, b, c};
     if (!properFace(P.pts, t1, P.o.minShape) || !properFace(P.pts, t2, P.o.minShape)) return false;
     const Eigen::Vector3d n1 = P.normal(P.faces[f1]).normalized(), n2 = P.normal(P.faces[f2]).normalized();
