@@ -13,7 +13,6 @@
 
 #include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
-#include <tbb/concurrent_vector.h>
 #include <tbb/parallel_for.h>
 
 namespace lithoscan {
@@ -126,20 +125,17 @@ bool TriangleAssembly::fits(const Triangle& t, bool checkSectors) const {
 void TriangleAssembly::insert(const Triangle& t) {
     const auto id = static_cast<std::uint32_t>(faces_.size());
     faces_.push_back(t);
-    facePass_.push_back(pass_);
     for (std::uint32_t v : t) vertexFaces_.push(v, id);
 }
 
 void TriangleAssembly::addFixedFaces(std::span<const Triangle> faces) {
-    ++pass_;
     faces_.reserve(faces_.size() + faces.size());
-    facePass_.reserve(faces_.size() + faces.size());
     for (const Triangle& t : faces) insert(sortedCorners(t[0], t[1], t[2]));
 }
 
 void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uint32_t> toGlobal,
                                std::span<const float> maxEdge, std::span<const std::uint8_t> shared) {
-    ++pass_;
+    compactFaces();
     const std::size_t n = rings.pointCount();
     auto allShared = [&](const Triangle& t) {
         return !shared.empty() && shared[t[0]] && shared[t[1]] && shared[t[2]];
@@ -205,7 +201,6 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
     std::size_t threes = 0;
     for (const Part& p : parts) threes += p.three.size();
     faces_.reserve(faces_.size() + threes);
-    facePass_.reserve(faces_.size() + threes);
     for (Part& p : parts) {
         counts_.proposed += p.proposed;
         for (const Triangle& t : p.three) {
@@ -399,34 +394,35 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> TriangleAssembly::borderHal
     return out;
 }
 
-void TriangleAssembly::removeFaces(const std::vector<std::uint32_t>& ascending) {
-    counts_.foldedFacesRemoved += ascending.size();
-    // New ids by compaction; every fan drops the removed faces and renames the others in
-    // place (in parallel: each vertex owns its fan), so no fan is rebuilt.
-    constexpr std::uint32_t kRemoved = UINT32_MAX;
-    std::vector<std::uint32_t> renamed(faces_.size());
-    std::size_t out = 0, next = 0;
-    for (std::size_t f = 0; f < faces_.size(); ++f) {
-        if (next < ascending.size() && ascending[next] == f) {
-            ++next;
-            renamed[f] = kRemoved;
-            continue;
+void TriangleAssembly::removeFaces(const std::vector<std::uint32_t>& faces) {
+    counts_.foldedFacesRemoved += faces.size();
+    for (std::uint32_t f : faces) {
+        if (isDead(f)) continue;
+        for (std::uint32_t w : faces_[f]) {
+            vertexFaces_.erase(w, f);  // none where the fans dropped it already (mending)
+            touched_.push_back(w);
         }
+        faces_[f] = {kDeadFace, kDeadFace, kDeadFace};
+        ++deadFaces_;
+    }
+}
+
+void TriangleAssembly::compactFaces() {
+    if (deadFaces_ == 0) return;
+    // New ids by compaction, in order; every fan renames its faces in place (in parallel:
+    // each vertex owns its fan; the dead faces left the fans when they were removed).
+    std::vector<std::uint32_t> renamed(faces_.size());
+    std::size_t out = 0;
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+        if (isDead(static_cast<std::uint32_t>(f))) continue;
         renamed[f] = static_cast<std::uint32_t>(out);
-        faces_[out] = faces_[f];
-        facePass_[out] = facePass_[f];
-        ++out;
+        faces_[out++] = faces_[f];
     }
     faces_.resize(out);
-    facePass_.resize(out);
+    deadFaces_ = 0;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertexFaces_.size(), 16384), [&](const auto& r) {
-        for (std::size_t v = r.begin(); v != r.end(); ++v) {
-            const std::span<std::uint32_t> fan = vertexFaces_.mutableFan(v);
-            std::size_t kept = 0;
-            for (std::uint32_t f : fan)
-                if (renamed[f] != kRemoved) fan[kept++] = renamed[f];
-            vertexFaces_.truncate(v, kept);
-        }
+        for (std::size_t v = r.begin(); v != r.end(); ++v)
+            for (std::uint32_t& f : vertexFaces_.mutableFan(v)) f = renamed[f];
     });
 }
 
@@ -441,7 +437,9 @@ std::int64_t TriangleAssembly::faceWith(std::uint32_t a, std::uint32_t b) const 
 
 std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t seamMaxEdges,
                                               std::span<const std::uint8_t> seam) {
-    ++pass_;
+    compactFaces();
+    firstFaceOfPass_ = faces_.size();
+    touched_.clear();
     // Faces turned over come from the overlap of two layers' borders along their seam; with one
     // pass (and for callers that close the gaps of a mesh of their own) gaps are closed as
     // before, by area and folds alone.
@@ -455,6 +453,9 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
     OrientationReport oriented = makeOrientationConsistent(faces_, acrossEdges(), &part, points_);
     std::vector<std::uint32_t> drop = oriented.conflictingFaces;
     const std::vector<std::uint32_t> islands = tinyComponents(part, oriented.components);
+    // Flaps (dropFlaps) are faces that nothing joins across an edge: faces alone in their part
+    // now, and faces beside the ones the rounds will remove.
+    std::vector<std::uint32_t> flapCandidates = facesAlone(part, oriented.components);
     std::vector<std::uint32_t>().swap(part);
     drop.insert(drop.end(), islands.begin(), islands.end());
     std::sort(drop.begin(), drop.end());
@@ -464,7 +465,7 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
         removeFaces(drop);  // the rest stays consistent
         oriented.borderHalfEdges = borderHalfEdgesAround(around);
     }
-    if (maxEdges < 3) return 0;
+    if (maxEdges < 3) return 0;  // (no flaps are dropped then, as before)
     // Rounds: a gap that cannot be closed because faces elsewhere already use the edges its
     // patch needs (a knot of faces at the seam of two layers, say) loses those faces, and the
     // larger gap is tried again.
@@ -494,31 +495,38 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
         oriented.borderHalfEdges = borderHalfEdgesAround(around);
     }
     if (guardTurnedOver_) counts_.facesTurned = turnOverUpsideDownFaces(seam);
-    dropFlaps();
+    for (std::uint32_t v : touched_) flapCandidates.insert(flapCandidates.end(), vertexFaces_[v].begin(), vertexFaces_[v].end());
+    dropFlaps(std::move(flapCandidates));
     return closed;
 }
 
-void TriangleAssembly::dropFlaps() {
+void TriangleAssembly::dropFlaps(std::vector<std::uint32_t> candidates) {
     // A face with no face across any of its edges, beside a large surface, is a flap: it meets
     // the surface at its corners only (a bow tie there), left by the islands' cut or by faces
     // removed around it since, and its border is a loop of three edges that no patch can close
     // (the patch would lie on it, back to back: hole filling's "holes" of the board's knives).
-    if (faces_.size() < kLargeSurfaceFaces) return;
-    tbb::concurrent_vector<std::uint32_t> found;
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(faces_.size()), 8192),
-                      [&](const auto& r) {
-                          for (std::uint32_t f = r.begin(); f != r.end(); ++f) {
-                              const Triangle& t = faces_[f];
-                              if (faceWith(t[1], t[0]) < 0 && faceWith(t[2], t[1]) < 0 && faceWith(t[0], t[2]) < 0)
-                                  found.push_back(f);
-                          }
-                      });
-    if (found.empty()) return;
-    std::vector<std::uint32_t> flaps(found.begin(), found.end());
-    std::sort(flaps.begin(), flaps.end());
+    if (triangleCount() < kLargeSurfaceFaces) return;
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    std::vector<std::uint32_t> flaps;
+    for (std::uint32_t f : candidates) {
+        if (isDead(f)) continue;
+        const Triangle& t = faces_[f];
+        if (faceWith(t[1], t[0]) < 0 && faceWith(t[2], t[1]) < 0 && faceWith(t[0], t[2]) < 0) flaps.push_back(f);
+    }
+    if (flaps.empty()) return;
     removeFaces(flaps);
     counts_.foldedFacesRemoved -= flaps.size();  // counted on their own
     counts_.flapsRemoved += flaps.size();
+}
+
+std::vector<std::uint32_t> TriangleAssembly::facesAlone(const std::vector<std::uint32_t>& part, std::size_t parts) {
+    std::vector<std::uint32_t> size(parts, 0);
+    for (std::uint32_t p : part) ++size[p];
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t f = 0; f < part.size(); ++f)
+        if (size[part[f]] == 1) out.push_back(f);
+    return out;
 }
 
 void TriangleAssembly::keepEveryVertexInTheSurface(std::vector<std::uint32_t>& faces) const {

@@ -80,9 +80,12 @@ public:
     void setNarrowGapLimit(std::size_t edges) noexcept { narrowMaxEdges_ = edges; }
     static constexpr double kNarrowWidth = 1.0;
 
-    std::size_t triangleCount() const noexcept { return faces_.size(); }
+    std::size_t triangleCount() const noexcept { return faces_.size() - deadFaces_; }
     // Faces as unordered triples until closeSmallLoops, consistently oriented after it.
-    std::vector<Triangle> takeTriangles() { return std::move(faces_); }
+    std::vector<Triangle> takeTriangles() {
+        compactFaces();
+        return std::move(faces_);
+    }
 
     struct Counts {
         std::size_t proposed = 0, byThree = 0, byTwo = 0, byOne = 0, rejected = 0;
@@ -98,10 +101,19 @@ private:
     bool fits(const Triangle& t, bool checkSectors = true) const;
     bool sectorFree(std::uint32_t p, std::uint32_t a, std::uint32_t b) const;
     std::size_t edgeFaces(std::uint32_t a, std::uint32_t b) const;
-    void removeFaces(const std::vector<std::uint32_t>& ascending);
+    // Faces removed are marked dead and leave their corners' fans, which is all a gap's rounds
+    // need (a face's id stays its id until the next compaction); compactFaces drops them from
+    // faces_ and renames the rest, once for the whole pass over the surface rather than once
+    // for each handful of faces removed.
+    void removeFaces(const std::vector<std::uint32_t>& faces);
+    void compactFaces();
+    bool isDead(std::uint32_t f) const noexcept { return faces_[f][0] == kDeadFace; }
+    static constexpr std::uint32_t kDeadFace = UINT32_MAX;
     // Faces of the islands to drop, from the parts of makeOrientationConsistent.
     std::vector<std::uint32_t> tinyComponents(const std::vector<std::uint32_t>& part, std::size_t parts) const;
     std::vector<std::uint32_t> tinyComponentsByVertices(std::size_t islandFaces) const;
+    // Faces that are a part of their own (no face joined across an edge), from the same.
+    static std::vector<std::uint32_t> facesAlone(const std::vector<std::uint32_t>& part, std::size_t parts);
     std::vector<std::uint32_t> acrossEdges() const;  // as makeOrientationConsistent takes them
     std::vector<std::uint32_t> verticesOf(const std::vector<std::uint32_t>& faces,
                                           const std::vector<std::pair<std::uint32_t, std::uint32_t>>& halfEdges) const;
@@ -115,7 +127,8 @@ private:
     Eigen::Vector3f cornerNormal(std::uint32_t v, std::uint32_t except) const;  // of v's faces but one
     bool upsideDown(const Triangle& t, std::uint32_t self) const;  // t points away from all three corners
     std::size_t turnOverUpsideDownFaces(std::span<const std::uint8_t> seam);
-    void dropFlaps();  // faces with no face across any edge, beside a large surface
+    // Faces with no face across any edge, beside a large surface, among `candidates`.
+    void dropFlaps(std::vector<std::uint32_t> candidates);
     bool dropCornerOf(std::uint32_t face, std::vector<std::uint32_t>& dead);
     bool replaceRegion(const std::vector<std::uint32_t>& faces, std::vector<std::uint32_t>& dead);
     void keepEveryVertexInTheSurface(std::vector<std::uint32_t>& faces) const;
@@ -127,14 +140,15 @@ private:
     std::span<const Eigen::Vector3f> points_;
     std::vector<Eigen::Vector3f> frame_;
     std::vector<Triangle> faces_;
-    std::vector<std::uint8_t> facePass_;
+    std::size_t deadFaces_ = 0;
+    std::size_t firstFaceOfPass_ = 0;  // faces from this id on were added by closeSmallLoops' patches
+    std::vector<std::uint32_t> touched_;  // corners of the faces removed since closeSmallLoops began
     std::vector<Eigen::Vector3f> cornerNormal_;  // closeLoop's scratch
     bool guardTurnedOver_ = false;  // closeSmallLoops with a seam: the guards against faces turned over
     bool lastRound_ = true;  // closeLoop closes a loop even with faces turned over
     std::vector<std::uint32_t> overlapping_;  // faces on the edges of a patch that only fits turned over
     std::vector<std::uint32_t> blockers_;  // faces in the way of a gap's patch (closeLoop)
     std::function<bool(const Triangle&, bool)> obstacle_;
-    std::uint8_t pass_ = 0;
     std::size_t narrowMaxEdges_ = 0;
     VertexFans vertexFaces_;
     Counts counts_;

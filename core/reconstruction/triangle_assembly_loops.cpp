@@ -245,7 +245,6 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
             const Triangle t = faces_.back();
             for (std::uint32_t w : t) vertexFaces_.pop(w);
             faces_.pop_back();
-            facePass_.pop_back();
         }
         ++counts_.loopsNotFitting;
         return false;

@@ -8,9 +8,6 @@
 #include <utility>
 
 #include <Eigen/Geometry>
-#include <tbb/blocked_range.h>
-#include <tbb/concurrent_vector.h>
-#include <tbb/parallel_for.h>
 
 namespace lithoscan {
 
@@ -23,21 +20,18 @@ std::size_t TriangleAssembly::turnOverUpsideDownFaces(std::span<const std::uint8
     // (dropCornerOf).
     // Besides patch faces, faces on the seam: where the two layers overlap, a few faces of one
     // layer can lie on the other's the wrong way round, oriented by their neighbours but
-    // facing into the tool. Found in parallel, then mended one by one in order.
-    const auto patchOrSeam = [&](std::uint32_t f) {
-        if (facePass_[f] == pass_) return true;
-        for (std::uint32_t v : faces_[f])
-            if (seam[v] != 0) return true;
-        return false;
-    };
-    tbb::concurrent_vector<std::uint32_t> found;
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(faces_.size()), 8192),
-                      [&](const auto& r) {
-                          for (std::uint32_t f = r.begin(); f != r.end(); ++f)
-                              if (patchOrSeam(f) && upsideDown(faces_[f], f)) found.push_back(f);
-                      });
-    std::vector<std::uint32_t> candidates(found.begin(), found.end());
-    std::sort(candidates.begin(), candidates.end());
+    // facing into the tool. Found first, then mended one by one in order.
+    // Patch faces are those from firstFaceOfPass_ on; the seam's are in its vertices' fans.
+    std::vector<std::uint32_t> patchOrSeam;
+    for (auto f = static_cast<std::uint32_t>(firstFaceOfPass_); f < faces_.size(); ++f)
+        if (!isDead(f)) patchOrSeam.push_back(f);
+    for (std::uint32_t v = 0; v < seam.size(); ++v)
+        if (seam[v] != 0) patchOrSeam.insert(patchOrSeam.end(), vertexFaces_[v].begin(), vertexFaces_[v].end());
+    std::sort(patchOrSeam.begin(), patchOrSeam.end());
+    patchOrSeam.erase(std::unique(patchOrSeam.begin(), patchOrSeam.end()), patchOrSeam.end());
+    std::vector<std::uint32_t> candidates;
+    for (std::uint32_t f : patchOrSeam)
+        if (upsideDown(faces_[f], f)) candidates.push_back(f);
     std::size_t turned = 0;
     std::vector<std::uint32_t> dead;  // faces of dropped corners, out of every fan already
     for (std::size_t next = 0; next < candidates.size(); ++next) {
@@ -159,7 +153,6 @@ bool TriangleAssembly::replaceRegion(const std::vector<std::uint32_t>& region, s
     while (faces_.size() > before) {
         for (std::uint32_t w : faces_.back()) vertexFaces_.pop(w);
         faces_.pop_back();
-        facePass_.pop_back();
     }
     blockers_.clear();
     for (std::uint32_t g : region)
