@@ -364,17 +364,23 @@ std::vector<std::uint32_t> TriangleAssembly::acrossEdges() const {
     return across;
 }
 
-std::vector<std::uint32_t> TriangleAssembly::verticesOf(
-    const std::vector<std::uint32_t>& faces, const std::vector<std::pair<std::uint32_t, std::uint32_t>>& halfEdges) const {
-    std::vector<std::uint32_t> out;
-    for (std::uint32_t f : faces) out.insert(out.end(), faces_[f].begin(), faces_[f].end());
-    for (const auto& [a, b] : halfEdges) {
-        out.push_back(a);
-        out.push_back(b);
-    }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
+void TriangleAssembly::removeFacesOnBorder(const std::vector<std::uint32_t>& faces,
+                                           std::vector<std::pair<std::uint32_t, std::uint32_t>>& border) {
+    // The border after: the half-edges of the border before that are still on it (a gap that a
+    // patch closed is not; a patch adds no border of its own: its loop edges get their second
+    // face and its diagonals two), and the border about the corners of the faces removed, which
+    // is all that can have opened.
+    std::vector<std::uint32_t> around;
+    for (std::uint32_t f : faces)
+        if (!isDead(f)) around.insert(around.end(), faces_[f].begin(), faces_[f].end());
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+    removeFaces(faces);
+    std::erase_if(border, [&](const std::pair<std::uint32_t, std::uint32_t>& e) { return edgeFaces(e.first, e.second) != 1; });
+    const auto opened = borderHalfEdgesAround(around);
+    border.insert(border.end(), opened.begin(), opened.end());
+    std::sort(border.begin(), border.end());
+    border.erase(std::unique(border.begin(), border.end()), border.end());
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> TriangleAssembly::borderHalfEdgesAround(
@@ -461,9 +467,7 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
     std::sort(drop.begin(), drop.end());
     drop.erase(std::unique(drop.begin(), drop.end()), drop.end());
     if (!drop.empty()) {
-        const std::vector<std::uint32_t> around = verticesOf(drop, oriented.borderHalfEdges);
-        removeFaces(drop);  // the rest stays consistent
-        oriented.borderHalfEdges = borderHalfEdgesAround(around);
+        removeFacesOnBorder(drop, oriented.borderHalfEdges);  // the rest stays consistent
     }
     if (maxEdges < 3) return 0;  // (no flaps are dropped then, as before)
     // Rounds: a gap that cannot be closed because faces elsewhere already use the edges its
@@ -490,9 +494,7 @@ std::size_t TriangleAssembly::closeSmallLoops(std::size_t maxEdges, std::size_t 
         }
         std::sort(blockers_.begin(), blockers_.end());
         blockers_.erase(std::unique(blockers_.begin(), blockers_.end()), blockers_.end());
-        const std::vector<std::uint32_t> around = verticesOf(blockers_, oriented.borderHalfEdges);
-        removeFaces(blockers_);
-        oriented.borderHalfEdges = borderHalfEdgesAround(around);
+        removeFacesOnBorder(blockers_, oriented.borderHalfEdges);
     }
     if (guardTurnedOver_) counts_.facesTurned = turnOverUpsideDownFaces(seam);
     for (std::uint32_t v : touched_) flapCandidates.insert(flapCandidates.end(), vertexFaces_[v].begin(), vertexFaces_[v].end());

@@ -115,8 +115,9 @@ private:
     // Faces that are a part of their own (no face joined across an edge), from the same.
     static std::vector<std::uint32_t> facesAlone(const std::vector<std::uint32_t>& part, std::size_t parts);
     std::vector<std::uint32_t> acrossEdges() const;  // as makeOrientationConsistent takes them
-    std::vector<std::uint32_t> verticesOf(const std::vector<std::uint32_t>& faces,
-                                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& halfEdges) const;
+    // removeFaces, and `border` (the gaps' half-edges, sorted) brought up to date.
+    void removeFacesOnBorder(const std::vector<std::uint32_t>& faces,
+                             std::vector<std::pair<std::uint32_t, std::uint32_t>>& border);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> borderHalfEdgesAround(
         const std::vector<std::uint32_t>& vertices) const;  // faces consistent
     std::size_t closeGaps(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& gapEdges, std::size_t maxEdges,
