@@ -5,16 +5,11 @@
 #include <vector>
 
 #include <Eigen/Geometry>
-#include <tbb/parallel_sort.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 namespace lithoscan {
 namespace {
-
-struct HalfEdgeRecord {
-    std::uint32_t lo, hi;   // undirected key
-    bool forward;           // the face runs lo -> hi
-    bool operator<(const HalfEdgeRecord& o) const noexcept { return lo != o.lo ? lo < o.lo : hi < o.hi; }
-};
 
 struct UnionFind {
     std::vector<std::uint32_t> parent;
@@ -102,57 +97,114 @@ MeshStats computeMeshStats(const IndexedMesh& mesh) {
     MeshStats s;
     s.vertices = mesh.vertices.size();
     s.faces = mesh.triangles.size();
+    const auto& faces = mesh.triangles;
+    const std::size_t nv = s.vertices;
 
-    std::vector<HalfEdgeRecord> records;
-    records.reserve(mesh.triangles.size() * 3);
-    std::vector<char> referenced(s.vertices, 0);
-    UnionFind components(s.vertices);
-    double signedVolume = 0.0;
-    for (const Triangle& t : mesh.triangles) {
+    // Each undirected edge is listed at its lower vertex, with the way the face runs it, in one
+    // array per vertex (counted, then filled): a vertex's few entries sorted on their own find
+    // its edges' uses, in parallel, where one sort of all half-edges cost half the command's
+    // time on a million points.
+    std::vector<std::uint32_t> start(nv + 1, 0);
+    std::vector<char> referenced(nv, 0);
+    UnionFind components(nv);
+    for (const Triangle& t : faces) {
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t a = t[k], b = t[(k + 1) % 3];
             referenced[a] = 1;
-            if (a != b) records.push_back({std::min(a, b), std::max(a, b), a < b});
+            if (a != b) ++start[std::min(a, b) + 1];
         }
         components.unite(t[0], t[1]);
         components.unite(t[1], t[2]);
-        if (isDegenerate(mesh, t)) {
-            ++s.degenerateFaces;
-            continue;
-        }
-        const Eigen::Vector3d p0 = mesh.vertices.position(t[0]).cast<double>();
-        const Eigen::Vector3d p1 = mesh.vertices.position(t[1]).cast<double>();
-        const Eigen::Vector3d p2 = mesh.vertices.position(t[2]).cast<double>();
-        s.area += 0.5 * (p1 - p0).cross(p2 - p0).norm();
-        signedVolume += p0.dot(p1.cross(p2)) / 6.0;
+    }
+    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    // hi << 1 | (the face runs lo -> hi)
+    std::vector<std::uint64_t> entry(start[nv]);
+    {
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (const Triangle& t : faces)
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+                if (a == b) continue;
+                const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
+                entry[fill[lo]++] = std::uint64_t{hi} << 1 | (a < b ? 1u : 0u);
+            }
     }
     s.isolatedVertices = static_cast<std::size_t>(std::count(referenced.begin(), referenced.end(), 0));
 
-    tbb::parallel_sort(records.begin(), records.end());
+    // Blocks of vertices and of faces, each summed on its own and joined in block order: the
+    // figures do not depend on the thread count.
+    struct Part {
+        std::size_t edges = 0, boundaryEdges = 0, inconsistent = 0, nonManifold = 0;
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary;
+    };
+    constexpr std::size_t kBlock = 16384;
+    std::vector<Part> parts((nv + kBlock - 1) / kBlock);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, parts.size(), 1), [&](const auto& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b) {
+            Part& part = parts[b];
+            for (std::size_t v = b * kBlock; v < std::min(nv, (b + 1) * kBlock); ++v) {
+                std::uint64_t* first = entry.data() + start[v];
+                std::uint64_t* last = entry.data() + start[v + 1];
+                std::sort(first, last);
+                for (std::uint64_t* i = first; i != last;) {
+                    std::uint64_t* j = i;
+                    std::size_t forward = 0;
+                    while (j != last && (*j >> 1) == (*i >> 1)) forward += *j++ & 1u;
+                    const auto uses = static_cast<std::size_t>(j - i);
+                    ++part.edges;
+                    if (uses == 1) {
+                        ++part.boundaryEdges;
+                        part.boundary.emplace_back(static_cast<std::uint32_t>(v), static_cast<std::uint32_t>(*i >> 1));
+                    } else if (uses == 2) {
+                        if (forward != 1) ++part.inconsistent;
+                    } else {
+                        ++part.nonManifold;
+                    }
+                    i = j;
+                }
+            }
+        }
+    });
     std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary;
-    for (std::size_t i = 0; i < records.size();) {
-        std::size_t j = i;
-        std::size_t forward = 0;
-        while (j < records.size() && records[j].lo == records[i].lo && records[j].hi == records[i].hi) {
-            forward += records[j].forward ? 1 : 0;
-            ++j;
-        }
-        const std::size_t uses = j - i;
-        ++s.edges;
-        if (uses == 1) {
-            ++s.boundaryEdges;
-            boundary.emplace_back(records[i].lo, records[i].hi);
-        } else if (uses == 2) {
-            if (forward != 1) ++s.inconsistentEdges;
-        } else {
-            ++s.nonManifoldEdges;
-        }
-        i = j;
+    for (const Part& part : parts) {
+        s.edges += part.edges;
+        s.boundaryEdges += part.boundaryEdges;
+        s.inconsistentEdges += part.inconsistent;
+        s.nonManifoldEdges += part.nonManifold;
+        boundary.insert(boundary.end(), part.boundary.begin(), part.boundary.end());
     }
-    s.boundaryLoops = countBoundaryLoops(s.vertices, boundary);
+    std::vector<std::uint64_t>().swap(entry);
+    s.boundaryLoops = countBoundaryLoops(nv, boundary);
 
-    std::vector<char> seen(s.vertices, 0);
-    for (const Triangle& t : mesh.triangles) {
+    struct Sums {
+        double area = 0, volume = 0;
+        std::size_t degenerate = 0;
+    };
+    std::vector<Sums> sums((faces.size() + kBlock - 1) / kBlock);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sums.size(), 1), [&](const auto& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b)
+            for (std::size_t f = b * kBlock; f < std::min(faces.size(), (b + 1) * kBlock); ++f) {
+                const Triangle& t = faces[f];
+                if (isDegenerate(mesh, t)) {
+                    ++sums[b].degenerate;
+                    continue;
+                }
+                const Eigen::Vector3d p0 = mesh.vertices.position(t[0]).cast<double>();
+                const Eigen::Vector3d p1 = mesh.vertices.position(t[1]).cast<double>();
+                const Eigen::Vector3d p2 = mesh.vertices.position(t[2]).cast<double>();
+                sums[b].area += 0.5 * (p1 - p0).cross(p2 - p0).norm();
+                sums[b].volume += p0.dot(p1.cross(p2)) / 6.0;
+            }
+    });
+    double signedVolume = 0.0;
+    for (const Sums& sum : sums) {
+        s.area += sum.area;
+        signedVolume += sum.volume;
+        s.degenerateFaces += sum.degenerate;
+    }
+
+    std::vector<char> seen(nv, 0);
+    for (const Triangle& t : faces) {
         const std::uint32_t root = components.find(t[0]);
         if (!seen[root]) {
             seen[root] = 1;
