@@ -51,7 +51,7 @@ void addReconstructCommand(CLI::App& root) {
         o.layers = opt->layers == "on" ? LayerMode::On : opt->layers == "off" ? LayerMode::Off : LayerMode::Automatic;
         const PointCloud cloud = readPointCloud(opt->in);
         ReconstructionReport r;
-        IndexedMesh mesh = reconstruct(cloud, o, {}, &r);
+        IndexedMesh mesh = reconstruct(cloud, o, &r);
         HoleFillingReport filled;
         if (opt->fillHoles) filled = fillHoles(mesh, opt->fill.options());
         writeMesh(opt->out, mesh);

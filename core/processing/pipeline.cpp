@@ -74,7 +74,7 @@ void runStages(const PointCloud& board, const Group& g, const PipelineOptions& o
         // moved to the artifact frame afterwards, like the cloud.
         PointCloud boardFrame = merged.clone();
         toBoardFrame(boardFrame, r.frame);
-        IndexedMesh mesh = reconstruct(boardFrame, o.reconstruction, progress.sub(0.1, o.fillHoles ? 0.8 : 1.0), &rr);
+        IndexedMesh mesh = reconstruct(boardFrame, o.reconstruction, &rr, progress.sub(0.1, o.fillHoles ? 0.8 : 1.0));
         boardFrame = PointCloud{};
         r.layersUsed = rr.layersUsed;
         r.seconds.reconstruct = t.seconds();

@@ -1,5 +1,9 @@
-// The reconstruction pipeline of reconstruction.h: neighbours, normals, layers, rings,
-// triangles, gap closing and orientation, with the time of each stage.
+// The reconstruction pipeline of reconstruction.h as the paper's steps, each a function below
+// (seed paper section II, Gopi's steps 1-6; section IV, the layers' steps 7-9), with the time
+// of each stage: findNeighbours (step 1, with the duplicates and outliers), decideLayers
+// (section IV steps 1-6), preparePass (step 2), triangulatePass (steps 3-6), joinBorder
+// (step 8), closeRemainingGaps, completeSurface (every sample on a triangle) and
+// inCloudOrder (orientation, and the cloud's own order back).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -149,16 +153,104 @@ Eigen::Vector3f borderFrame(Eigen::Vector3f first, Eigen::Vector3f second, const
     return mean.norm() > 0 ? Eigen::Vector3f(mean.normalized()) : first;
 }
 
+// The samples the surface is built on, in Morton (Z-curve) order: neighbours in space are
+// neighbours in memory, which the k-d tree queries and every per-point loop after them feel
+// (scanners and samplers deliver points in no such order).
+struct Samples {
+    std::vector<std::uint32_t> order;      // the cloud's index of each point in Morton order
+    std::vector<std::uint32_t> kept;       // the Morton indices of the samples used
+    std::vector<Eigen::Vector3f> points;   // the samples used
+    std::optional<KnnIndex> index;         // over `points`
+    NeighborTable knn;                     // step 1's rows, in `points`' indices
+
+    // The cloud's index of each sample used.
+    std::vector<std::uint32_t> originals() const {
+        std::vector<std::uint32_t> out(kept.size());
+        for (std::size_t j = 0; j < kept.size(); ++j) out[j] = order[kept[j]];
+        return out;
+    }
+};
+
+// Step 1 once for the whole cloud: the duplicates and the mean spacing come from it, and so do
+// the neighbours of every pass (a layer's rows are filtered from it, subsetNeighbors). Then
+// duplicates merge (scanners repeat points where heads overlap; a duplicate has no
+// tangent-plane direction and no Delaunay cell) and outliers go: a point whose rank spacing is
+// several times its neighbours' lies off the surface they sample (a stray reflection, dust on
+// the glass), and its sphere of influence would reach across the tool.
+Samples findNeighbours(const PointCloud& cloud, const ReconstructionOptions& o, ReconstructionReport& report,
+                       const Progress& progress) {
+    const ScopedTimer timer(report.secondsNeighbours);
+    Samples s;
+    s.order = mortonOrder(cloud);
+    std::vector<Eigen::Vector3f> input(cloud.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cloud.size(), 65536), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) input[i] = cloud.position(s.order[i]);
+    });
+    auto built = indexWithNeighbors(input, o.k, progress);
+    s.index.emplace(std::move(built.first));
+    s.knn = std::move(built.second);
+    const float tolerance = o.duplicateTolerance * static_cast<float>(meanSpacing(s.knn));
+    const std::vector<float> rank = rankSpacing(s.knn);
+    enum : std::uint8_t { kKept, kDuplicate, kOutlier };
+    std::vector<std::uint8_t> verdict(input.size());
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(input.size()), 16384),
+                      [&](const auto& r) {
+                          for (std::uint32_t i = r.begin(); i != r.end(); ++i) {
+                              bool duplicate = false;
+                              const auto nb = s.knn.neighbors(i);
+                              const auto d2 = s.knn.squaredDistances(i);
+                              for (std::size_t j = 0; j < nb.size() && d2[j] <= tolerance * tolerance; ++j)
+                                  if (nb[j] < i) duplicate = true;
+                              verdict[i] = duplicate                                         ? kDuplicate
+                                           : isOutlier(i, input, rank, s.knn, o.outlierFactor) ? kOutlier
+                                                                                             : kKept;
+                          }
+                      });
+    s.kept.reserve(input.size());
+    for (std::uint32_t i = 0; i < input.size(); ++i) {
+        if (verdict[i] == kKept) s.kept.push_back(i);
+        report.duplicatePoints += verdict[i] == kDuplicate;
+        report.outlierPoints += verdict[i] == kOutlier;
+    }
+    if (s.kept.size() != input.size()) {
+        // Rare (scanners' overlaps are merged before this): search again without them.
+        s.points.resize(s.kept.size());
+        for (std::size_t i = 0; i < s.kept.size(); ++i) s.points[i] = input[s.kept[i]];
+        s.index.emplace(std::span<const Eigen::Vector3f>(s.points));
+        s.knn = s.index->allNeighbors(o.k);
+    } else {
+        s.points = std::move(input);
+    }
+    report.meanSpacing = meanRankSpacing(s.knn);
+    report.usedPoints = s.points.size();
+    return s;
+}
+
+// Section IV steps 1-6 (layer_slicing.h), and whether the layers are used.
+LayerSplit decideLayers(std::span<const Eigen::Vector3f> points, const ReconstructionOptions& o,
+                        ReconstructionReport& report) {
+    const ScopedTimer timer(report.secondsLayers);
+    LayerSplit split;
+    if (o.layers != LayerMode::Off) {
+        split = splitIntoLayers(points, static_cast<float>(report.meanSpacing), o.slicing);
+        report.medianMarginAngleDegrees = split.medianEndAngleDegrees;
+        report.sharpMarginFraction = split.sharpEndsFraction();
+        report.layersUsed = o.layers == LayerMode::On || needsLayers(split, o.slicing);
+    }
+    return split;
+}
+
 struct Pass {
     std::vector<Eigen::Vector3f> points, normals;
     NeighborTable knn;
     std::vector<float> spacing;
 };
 
-// Unsigned PCA normals and local spacing of a subset of the points, whose neighbours (in the
-// subset's own indices) are given.
+// Step 2 for a subset of the points, whose neighbours (in the subset's own indices) are given:
+// unsigned PCA normals, and each point's local spacing.
 Pass preparePass(std::span<const Eigen::Vector3f> all, std::span<const std::uint32_t> subset, NeighborTable knn,
-                 std::size_t k) {
+                 std::size_t k, ReconstructionReport& report) {
+    const ScopedTimer timer(report.secondsNormals);
     Pass pass;
     pass.points.resize(subset.size());
     for (std::size_t i = 0; i < subset.size(); ++i) pass.points[i] = all[subset[i]];
@@ -172,251 +264,159 @@ Pass preparePass(std::span<const Eigen::Vector3f> all, std::span<const std::uint
     return pass;
 }
 
-}  // namespace
+// A layer's neighbours among its own points, from step 1's table.
+NeighborTable layerNeighbours(const Samples& s, std::span<const std::uint32_t> subset, std::size_t k,
+                              ReconstructionReport& report, const Progress& progress) {
+    const ScopedTimer timer(report.secondsNeighbours);
+    NeighborTable table = subsetNeighbors(*s.index, s.knn, subset, k, progress);
+    return table;
+}
 
-IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o, const Progress& progress,
-                        ReconstructionReport* reportOut) {
-    const Stopwatch total;
-    ReconstructionReport report;
-    report.inputPoints = cloud.size();
-    if (cloud.size() < 3)
-        throw InvalidArgument("reconstruction needs at least 3 points, the cloud has " + std::to_string(cloud.size()));
-    if (o.k < 4) throw InvalidArgument("reconstruction needs k >= 4 neighbours");
-    if (!(o.mu > 1.f)) throw InvalidArgument("reconstruction needs mu > 1");
+// The surface as the passes build it.
+struct Surface {
+    TriangleAssembly assembly;
+    std::vector<float> maxEdge;  // the longest edge a one-vote triangle at each point may have
+    std::vector<float> spacing;  // each point's local spacing, from its last pass
+    std::vector<std::uint8_t> shared;       // layer 0's border points, which layer 1 shares (step 8)
+    std::vector<Eigen::Vector3f> firstNormal;  // their layer-0 normals
 
-    // Step 1 on the whole cloud, then merge duplicates (scanners repeat points where heads
-    // overlap; a duplicate has no tangent-plane direction and no Delaunay cell).
-    Stopwatch t;
-    // Work in Morton (Z-curve) order: neighbours in space become neighbours in memory, which
-    // the k-d tree queries and every per-point loop after them feel (scanners and samplers
-    // deliver points in no such order).
-    const std::vector<std::uint32_t> order = mortonOrder(cloud);
-    std::vector<Eigen::Vector3f> input(cloud.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cloud.size(), 65536), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) input[i] = cloud.position(order[i]);
-    });
-    // Step 1 once for the whole cloud: the duplicates and the mean spacing come from it, and so
-    // do the neighbours of every pass (a layer's rows are filtered from it, subsetNeighbors).
-    auto built = indexWithNeighbors(input, o.k, progress.sub(0.0, 0.1));
-    std::optional<KnnIndex> index(std::move(built.first));
-    NeighborTable knn = std::move(built.second);
-    const float tolerance = o.duplicateTolerance * static_cast<float>(meanSpacing(knn));
-    // Outliers: a point whose rank spacing is several times its neighbours' lies off the
-    // surface they sample (a stray reflection, dust on the glass). Its sphere of influence would
-    // reach across the tool, so it is left out of the mesh like a duplicate.
-    const std::vector<float> rank = rankSpacing(knn);
-    enum : std::uint8_t { kKept, kDuplicate, kOutlier };
-    std::vector<std::uint8_t> verdict(input.size());
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(input.size()), 16384),
-                      [&](const auto& r) {
-                          for (std::uint32_t i = r.begin(); i != r.end(); ++i) {
-                              bool duplicate = false;
-                              const auto nb = knn.neighbors(i);
-                              const auto d2 = knn.squaredDistances(i);
-                              for (std::size_t j = 0; j < nb.size() && d2[j] <= tolerance * tolerance; ++j)
-                                  if (nb[j] < i) duplicate = true;
-                              verdict[i] = duplicate                                         ? kDuplicate
-                                           : isOutlier(i, input, rank, knn, o.outlierFactor) ? kOutlier
-                                                                                             : kKept;
-                          }
-                      });
-    std::vector<std::uint32_t> kept;
-    kept.reserve(input.size());
-    for (std::uint32_t i = 0; i < input.size(); ++i) {
-        if (verdict[i] == kKept) kept.push_back(i);
-        report.duplicatePoints += verdict[i] == kDuplicate;
-        report.outlierPoints += verdict[i] == kOutlier;
-    }
-    std::vector<Eigen::Vector3f> pts;
-    if (kept.size() != input.size()) {
-        // Rare (scanners' overlaps are merged before this): search again without them.
-        pts.resize(kept.size());
-        for (std::size_t i = 0; i < kept.size(); ++i) pts[i] = input[kept[i]];
-        index.emplace(std::span<const Eigen::Vector3f>(pts));
-        knn = index->allNeighbors(o.k);
-    } else {
-        pts = std::move(input);
-    }
-    report.meanSpacing = meanRankSpacing(knn);
-    report.usedPoints = pts.size();
-    const std::size_t n = pts.size();
-    if (n < 3) throw InvalidArgument("reconstruction needs at least 3 distinct points");
-    report.secondsNeighbours = t.seconds();
-    progress.throwIfCancelled();
+    explicit Surface(std::span<const Eigen::Vector3f> points)
+        : assembly(points, std::vector<Eigen::Vector3f>(points.size(), Eigen::Vector3f::UnitZ())),
+          maxEdge(points.size(), 0.f), spacing(points.size(), 0.f) {}
+};
 
-    // Layers (section IV steps 1-6) and the decision whether to use them.
-    t.restart();
-    bool useLayers = false;
-    LayerSplit split;
-    if (o.layers != LayerMode::Off) {
-        split = splitIntoLayers(pts, static_cast<float>(report.meanSpacing), o.slicing);
-        report.medianMarginAngleDegrees = split.medianEndAngleDegrees;
-        report.sharpMarginFraction = split.sharpEndsFraction();
-        useLayers = o.layers == LayerMode::On || needsLayers(split, o.slicing);
+// Steps 3-6 for the points of `subset`: each point's frame, its ring of Delaunay neighbours
+// (where the k neighbours cannot prove it, from a wider search among the pass's points), and
+// the triangles the rings agree on.
+void triangulatePass(Surface& surface, const Samples& s, std::span<const std::uint32_t> subset, Pass pass,
+                     const Eigen::Vector3f& thicknessAxis, const ReconstructionOptions& o,
+                     ReconstructionReport& report, const Progress& progress) {
+    std::optional<ScopedTimer> timer(std::in_place, report.secondsRings);
+    const std::size_t n = s.points.size();
+    for (std::size_t i = 0; i < subset.size(); ++i) {
+        const std::uint32_t g = subset[i];
+        surface.spacing[g] = pass.spacing[i];
+        if (!surface.shared.empty() && surface.shared[g]) {
+            surface.assembly.setFrameNormal(g, borderFrame(surface.firstNormal[g], pass.normals[i], thicknessAxis));
+        } else {
+            surface.assembly.setFrameNormal(g, pass.normals[i]);
+            surface.maxEdge[g] = o.mu * pass.spacing[i];
+        }
     }
-    report.layersUsed = useLayers;
-    if (useLayers) {
-        // The layers' rows are filtered from step 1's table, which keeps its neighbours but not
-        // their distances from here on: subsetNeighbors measures the few it takes again, and the
-        // 4 bytes a neighbour are freed before the layers' own tables need fresh memory.
-        decltype(knn.squaredDistance)().swap(knn.squaredDistance);
+    std::vector<std::uint32_t> localOf;
+    if (subset.size() != n) {
+        localOf.assign(n, UINT32_MAX);
+        for (std::size_t i = 0; i < subset.size(); ++i) localOf[subset[i]] = static_cast<std::uint32_t>(i);
     }
-    report.secondsLayers = t.seconds();
-
-    TriangleAssembly assembly(pts, std::vector<Eigen::Vector3f>(n, Eigen::Vector3f::UnitZ()));
-    assembly.setNarrowGapLimit(o.closeNarrowLoopsUpTo);
-    std::vector<float> maxEdge(n, 0.f);
-    std::vector<float> spacingOf(n, 0.f);  // each point's local spacing, from its last pass
+    const MoreCandidates more = [&](std::size_t i, float radius, std::vector<Neighbor>& out) {
+        thread_local std::vector<Neighbor> found;
+        const std::uint32_t g = subset[i];
+        s.index->radius(s.points[g], radius, found);
+        out.clear();
+        for (const Neighbor& f : found) {
+            if (f.index == g) continue;
+            const std::uint32_t local = localOf.empty() ? f.index : localOf[f.index];
+            if (local != UINT32_MAX) out.push_back({local, f.squaredDistance});
+            // A ring of more candidates is no sample of a surface (a stray whose own spacing
+            // spans the tool): the nearest are enough to give it its few faces.
+            if (out.size() == kMaxWidenedCandidates) break;
+        }
+    };
+    std::size_t widened = 0;
     const LocalDelaunayOptions ringOptions{.mu = o.mu, .maxSectorDegrees = o.maxSectorDegrees};
-    std::vector<std::uint8_t> shared;
-    std::vector<Eigen::Vector3f> firstNormal;  // layer-0 normals of the shared border points
-    auto runPass = [&](std::span<const std::uint32_t> subset, Pass pass, const Progress& p) {
-        std::optional<ScopedTimer> timer(std::in_place, report.secondsRings);
-        for (std::size_t i = 0; i < subset.size(); ++i) {
-            const std::uint32_t g = subset[i];
-            spacingOf[g] = pass.spacing[i];
-            if (!shared.empty() && shared[g]) {
-                assembly.setFrameNormal(g, borderFrame(firstNormal[g], pass.normals[i], split.thicknessAxis));
-            } else {
-                assembly.setFrameNormal(g, pass.normals[i]);
-                maxEdge[g] = o.mu * pass.spacing[i];
-            }
-        }
-        // Wider searches for the rings that k neighbours cannot prove, among the pass's points.
-        std::vector<std::uint32_t> localOf;
-        if (subset.size() != n) {
-            localOf.assign(n, UINT32_MAX);
-            for (std::size_t i = 0; i < subset.size(); ++i) localOf[subset[i]] = static_cast<std::uint32_t>(i);
-        }
-        const MoreCandidates more = [&](std::size_t i, float radius, std::vector<Neighbor>& out) {
-            thread_local std::vector<Neighbor> found;
-            const std::uint32_t g = subset[i];
-            index->radius(pts[g], radius, found);
-            out.clear();
-            for (const Neighbor& f : found) {
-                if (f.index == g) continue;
-                const std::uint32_t local = localOf.empty() ? f.index : localOf[f.index];
-                if (local != UINT32_MAX) out.push_back({local, f.squaredDistance});
-                // A ring of more candidates is no sample of a surface (a stray whose own
-                // spacing spans the tool): the nearest are enough to give it its few faces.
-                if (out.size() == kMaxWidenedCandidates) break;
-            }
-        };
-        std::size_t widened = 0;
-        const LocalRings rings =
-            computeLocalRings(pass.points, pass.normals, pass.knn, pass.spacing, ringOptions, p, &more, &widened);
-        report.widenedRings += widened;
-        std::vector<Eigen::Vector3f>().swap(pass.points);
-        pass.knn = NeighborTable{};
-        timer.emplace(report.secondsAssembly);  // the rings' time is added, the assembly's starts
-        assembly.addPass(rings, subset, maxEdge, shared);
-    };
-    auto timedPrepare = [&](std::span<const std::uint32_t> subset, NeighborTable subsetKnn) {
-        const ScopedTimer timer(report.secondsNormals);
-        Pass pass = preparePass(pts, subset, std::move(subsetKnn), o.k);
-        return pass;
-    };
-    // A layer's neighbours among its own points, from step 1's table.
-    auto layerNeighbours = [&](std::span<const std::uint32_t> subset, const Progress& p) {
-        const ScopedTimer timer(report.secondsNeighbours);
-        NeighborTable table = subsetNeighbors(*index, knn, subset, o.k, p);
-        return table;
-    };
+    const LocalRings rings =
+        computeLocalRings(pass.points, pass.normals, pass.knn, pass.spacing, ringOptions, progress, &more, &widened);
+    report.widenedRings += widened;
+    std::vector<Eigen::Vector3f>().swap(pass.points);
+    pass.knn = NeighborTable{};
+    timer.emplace(report.secondsAssembly);  // the rings' time is added, the assembly's starts
+    surface.assembly.addPass(rings, subset, surface.maxEdge, surface.shared);
+}
 
-    if (!useLayers) {
-        std::vector<std::uint32_t> all(n);
-        std::iota(all.begin(), all.end(), 0u);
-        Pass pass = timedPrepare(all, std::move(knn));
-        progress.throwIfCancelled();
-        runPass(all, std::move(pass), progress.sub(0.4, 0.85));
-    } else {
-        std::vector<std::uint32_t> layer[2];
-        for (std::uint32_t i = 0; i < n; ++i) layer[split.layer[i]].push_back(i);
-        report.layerPoints[0] = layer[0].size();
-        report.layerPoints[1] = layer[1].size();
-        // Step 7: triangulate one layer.
-        runPass(layer[0], timedPrepare(layer[0], layerNeighbours(layer[0], progress.sub(0.15, 0.2))),
-                progress.sub(0.2, 0.5));
-        progress.throwIfCancelled();
-        // Step 8: its border points join the other layer.
-        // Where its rings left many small gaps (irregular samples: thousands), they are closed
-        // first, or every point around one would join the other layer as a border point. A
-        // scan's layer has its margin for a border, a few in a thousand of its points; the
-        // closing's pass over all faces is then left to the end.
-        std::vector<std::uint32_t> border = assembly.borderVertices();
-        if (border.size() * kBorderShareToClose > layer[0].size()) {
-            const ScopedTimer timer(report.secondsGaps);
-            report.closedGaps += assembly.closeSmallLoops(o.closeLoopsUpTo);
-            border = assembly.borderVertices();
-        }
-        report.sharedBorderPoints = border.size();
-        shared.assign(n, 0);
-        firstNormal.assign(n, Eigen::Vector3f::Zero());
-        for (std::uint32_t b : border) {
-            shared[b] = 1;
-            firstNormal[b] = assembly.frameNormal(b);
-        }
-        std::vector<std::uint32_t> second = layer[1];
-        second.insert(second.end(), border.begin(), border.end());
-        std::sort(second.begin(), second.end());
-        // Step 9: triangulate it and complete the surface.
-        NeighborTable secondKnn = layerNeighbours(second, progress.sub(0.5, 0.55));
-        knn = NeighborTable{};
-        runPass(second, timedPrepare(second, std::move(secondKnn)), progress.sub(0.55, 0.85));
+// Step 8: layer 0's border points join layer 1. Where its rings left many small gaps
+// (irregular samples: thousands), they are closed first, or every point around one would join
+// the other layer as a border point. A scan's layer has its margin for a border, a few in a
+// thousand of its points; the closing's pass over all faces is then left to the end. Returns
+// layer 1's points with the border's.
+std::vector<std::uint32_t> joinBorder(Surface& surface, std::span<const std::uint32_t> first,
+                                      std::span<const std::uint32_t> second, std::size_t n,
+                                      const ReconstructionOptions& o, ReconstructionReport& report) {
+    std::vector<std::uint32_t> border = surface.assembly.borderVertices();
+    if (border.size() * kBorderShareToClose > first.size()) {
+        const ScopedTimer timer(report.secondsGaps);
+        report.closedGaps += surface.assembly.closeSmallLoops(o.closeLoopsUpTo);
+        border = surface.assembly.borderVertices();
     }
-    progress.throwIfCancelled();
+    report.sharedBorderPoints = border.size();
+    surface.shared.assign(n, 0);
+    surface.firstNormal.assign(n, Eigen::Vector3f::Zero());
+    for (std::uint32_t b : border) {
+        surface.shared[b] = 1;
+        surface.firstNormal[b] = surface.assembly.frameNormal(b);
+    }
+    std::vector<std::uint32_t> joined(second.begin(), second.end());
+    joined.insert(joined.end(), border.begin(), border.end());
+    std::sort(joined.begin(), joined.end());
+    return joined;
+}
+
+// The gaps that disagreeing rings left, closed where they are small or narrow (and along the
+// seam of two layers); the faces come out consistently oriented.
+std::vector<Triangle> closeRemainingGaps(Surface& surface, const ReconstructionOptions& o,
+                                         ReconstructionReport& report) {
     {
         const ScopedTimer timer(report.secondsGaps);
-        report.closedGaps += assembly.closeSmallLoops(o.closeLoopsUpTo, o.closeSeamLoopsUpTo, shared);
+        report.closedGaps += surface.assembly.closeSmallLoops(o.closeLoopsUpTo, o.closeSeamLoopsUpTo, surface.shared);
     }
-    report.byThree = assembly.counts().byThree;
-    report.byTwo = assembly.counts().byTwo;
-    report.byOne = assembly.counts().byOne;
-    report.openGapsTooLong = assembly.counts().loopsTooLong;
-    report.openGapsNotSimple = assembly.counts().loopsNotSimple;
-    report.openGapsNotFitting = assembly.counts().loopsNotFitting;
+    const TriangleAssembly::Counts& c = surface.assembly.counts();
+    report.byThree = c.byThree;
+    report.byTwo = c.byTwo;
+    report.byOne = c.byOne;
+    report.openGapsTooLong = c.loopsTooLong;
+    report.openGapsNotSimple = c.loopsNotSimple;
+    report.openGapsNotFitting = c.loopsNotFitting;
+    return surface.assembly.takeTriangles();
+}
 
-    std::vector<Triangle> faces = assembly.takeTriangles();
-    if (faces.empty())
-        throw InvalidArgument("reconstruction found no surface in " + std::to_string(n) +
-                              " points: they are collinear, too few, or too unevenly spaced for mu = " +
-                              std::to_string(o.mu));
-    // Every sample on the surface: islands go, and the points on no triangle are put in.
-    t.restart();
-    report.islandFaces = dropIslands(faces, n);
-    const PointInsertionReport inserted = insertLeftOutPoints(pts, *index, spacingOf, faces);
-    index.reset();
+// Every sample on the surface: islands go, and the points on no triangle are put in.
+void completeSurface(const Samples& s, const Surface& surface, std::vector<Triangle>& faces,
+                     ReconstructionReport& report) {
+    const ScopedTimer timer(report.secondsInsertion);
+    report.islandFaces = dropIslands(faces, s.points.size());
+    const PointInsertionReport inserted = insertLeftOutPoints(s.points, *s.index, surface.spacing, faces);
     report.insertedPoints = inserted.intoFaces + inserted.intoEdges;
     report.pointsOnNoTriangle = inserted.tooFar + inserted.noRoom;
     report.tooFar = inserted.tooFar;
     report.noRoom = inserted.noRoom;
-    report.secondsInsertion = t.seconds();
-    // The cloud's index of each used point.
-    std::vector<std::uint32_t> original(kept.size());
-    for (std::size_t j = 0; j < kept.size(); ++j) original[j] = order[kept[j]];
+}
 
-    // Orientation, still in Morton order where the faces' corners are close in memory: the
-    // assembly made the faces consistent; each part is turned outward (towards the heads
-    // where known), and the vertex normals follow.
-    t.restart();
-    std::vector<Eigen::Vector3f> reference;
-    if (cloud.hasHeads() &&
-        std::none_of(cloud.heads().begin(), cloud.heads().end(), [](Head h) { return h == Head::Unknown; })) {
-        reference.resize(n);
-        for (std::size_t i = 0; i < n; ++i) reference[i] = headViewDirection(cloud.head(original[i]));
+// Orientation, still in Morton order where the faces' corners are close in memory: the
+// assembly made the faces consistent; each part is turned outward (towards the heads where
+// known), and the vertex normals follow. Then back to the cloud's own order: vertex i is point
+// i (less the merged duplicates and the outliers).
+IndexedMesh inCloudOrder(const PointCloud& cloud, const Samples& s, std::vector<Triangle> faces,
+                         ReconstructionReport& report) {
+    const std::size_t n = s.points.size();
+    std::vector<std::uint32_t> original = s.originals();
+    std::vector<Eigen::Vector3f> normals;
+    {
+        const ScopedTimer timer(report.secondsOrientation);
+        std::vector<Eigen::Vector3f> reference;
+        if (cloud.hasHeads() &&
+            std::none_of(cloud.heads().begin(), cloud.heads().end(), [](Head h) { return h == Head::Unknown; })) {
+            reference.resize(n);
+            for (std::size_t i = 0; i < n; ++i) reference[i] = headViewDirection(cloud.head(original[i]));
+        }
+        orientOutward(s.points, faces, reference);
+        normals = vertexNormals(s.points, faces);
     }
-    orientOutward(pts, faces, reference);
-    const std::vector<Eigen::Vector3f> normals = vertexNormals(pts, faces);
-    report.secondsOrientation = t.seconds();
-
-    // Back to the cloud's own order: vertex i is point i (less the merged duplicates).
     IndexedMesh mesh;
-    if (kept.size() != cloud.size()) {
+    if (s.kept.size() != cloud.size()) {
         std::vector<std::uint32_t> sortedOriginal = original;
         std::sort(sortedOriginal.begin(), sortedOriginal.end());
         std::vector<std::uint32_t> compact(cloud.size(), UINT32_MAX);
         for (std::uint32_t j = 0; j < sortedOriginal.size(); ++j) compact[sortedOriginal[j]] = j;
-        for (auto& o2 : original) o2 = compact[o2];
+        for (auto& v : original) v = compact[v];
         mesh.vertices = cloud.select(sortedOriginal);
     } else {
         mesh.vertices = cloud.clone();
@@ -426,6 +426,68 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     mesh.triangles = std::move(faces);
     mesh.vertices.enableNormals();
     for (std::size_t i = 0; i < n; ++i) mesh.vertices.setNormal(original[i], normals[i]);
+    return mesh;
+}
+
+}  // namespace
+
+IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o, ReconstructionReport* reportOut,
+                        const Progress& progress) {
+    const Stopwatch total;
+    ReconstructionReport report;
+    report.inputPoints = cloud.size();
+    if (cloud.size() < 3)
+        throw InvalidArgument("reconstruction needs at least 3 points, the cloud has " + std::to_string(cloud.size()));
+    if (o.k < 4) throw InvalidArgument("reconstruction needs k >= 4 neighbours");
+    if (!(o.mu > 1.f)) throw InvalidArgument("reconstruction needs mu > 1");
+
+    Samples s = findNeighbours(cloud, o, report, progress.sub(0.0, 0.1));
+    const std::size_t n = s.points.size();
+    if (n < 3) throw InvalidArgument("reconstruction needs at least 3 distinct points");
+    progress.throwIfCancelled();
+    const LayerSplit split = decideLayers(s.points, o, report);
+    if (report.layersUsed) {
+        // The layers' rows are filtered from step 1's table, which keeps its neighbours but not
+        // their distances from here on: subsetNeighbors measures the few it takes again, and the
+        // 4 bytes a neighbour are freed before the layers' own tables need fresh memory.
+        decltype(s.knn.squaredDistance)().swap(s.knn.squaredDistance);
+    }
+
+    Surface surface(s.points);
+    surface.assembly.setNarrowGapLimit(o.closeNarrowLoopsUpTo);
+    if (!report.layersUsed) {
+        std::vector<std::uint32_t> all(n);
+        std::iota(all.begin(), all.end(), 0u);
+        Pass pass = preparePass(s.points, all, std::move(s.knn), o.k, report);
+        progress.throwIfCancelled();
+        triangulatePass(surface, s, all, std::move(pass), split.thicknessAxis, o, report, progress.sub(0.4, 0.85));
+    } else {
+        std::vector<std::uint32_t> layer[2];
+        for (std::uint32_t i = 0; i < n; ++i) layer[split.layer[i]].push_back(i);
+        report.layerPoints[0] = layer[0].size();
+        report.layerPoints[1] = layer[1].size();
+        // Step 7: triangulate one layer.
+        Pass first = preparePass(s.points, layer[0],
+                                 layerNeighbours(s, layer[0], o.k, report, progress.sub(0.15, 0.2)), o.k, report);
+        triangulatePass(surface, s, layer[0], std::move(first), split.thicknessAxis, o, report, progress.sub(0.2, 0.5));
+        progress.throwIfCancelled();
+        // Step 8: its border points join the other layer.
+        const std::vector<std::uint32_t> second = joinBorder(surface, layer[0], layer[1], n, o, report);
+        // Step 9: triangulate it and complete the surface.
+        NeighborTable secondKnn = layerNeighbours(s, second, o.k, report, progress.sub(0.5, 0.55));
+        s.knn = NeighborTable{};
+        triangulatePass(surface, s, second, preparePass(s.points, second, std::move(secondKnn), o.k, report),
+                        split.thicknessAxis, o, report, progress.sub(0.55, 0.85));
+    }
+    progress.throwIfCancelled();
+    std::vector<Triangle> faces = closeRemainingGaps(surface, o, report);
+    if (faces.empty())
+        throw InvalidArgument("reconstruction found no surface in " + std::to_string(n) +
+                              " points: they are collinear, too few, or too unevenly spaced for mu = " +
+                              std::to_string(o.mu));
+    completeSurface(s, surface, faces, report);
+    s.index.reset();
+    IndexedMesh mesh = inCloudOrder(cloud, s, std::move(faces), report);
     report.triangles = mesh.triangles.size();
     report.secondsTotal = total.seconds();
     progress.report(1.0, "reconstruction");

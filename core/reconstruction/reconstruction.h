@@ -66,7 +66,8 @@ struct ReconstructionReport {
 // Reconstructs a triangle mesh whose vertices are the cloud's points (duplicates merged); the
 // faces are consistently oriented and outward; vertex normals are set from the faces. Throws
 // InvalidArgument when the points span no surface (fewer than three, or all on a line).
+// The report, when asked for, comes by pointer after the options, as everywhere in core.
 IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& options = {},
-                        const Progress& progress = {}, ReconstructionReport* report = nullptr);
+                        ReconstructionReport* report = nullptr, const Progress& progress = {});
 
 }  // namespace lithoscan

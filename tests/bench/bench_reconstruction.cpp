@@ -388,7 +388,7 @@ Measurement measureLithoscan(const PreparedCloud& p, const Options& o) {
                 StepFigures f{};
                 ReconstructionReport report;
                 meter.start();
-                const IndexedMesh mesh = reconstruct(p.cloud, ReconstructionOptions{}, Progress{}, &report);
+                const IndexedMesh mesh = reconstruct(p.cloud, ReconstructionOptions{}, &report);
                 meter.stop();
                 f.stages = stagesOf(report);
                 if (measureTheMesh) f.mesh = measureMesh(mesh, p, false);

@@ -62,7 +62,7 @@ TEST_P(CoarseScan, LayersWhereTheMarginsAreSharp) {
     const synth::SampledCloud scan = synth::sampleScan(truth.mesh, sample);
 
     ReconstructionReport report;
-    const IndexedMesh mesh = reconstruct(scan.cloud, {}, {}, &report);
+    const IndexedMesh mesh = reconstruct(scan.cloud, {}, &report);
     EXPECT_EQ(report.layersUsed, c.sharp) << "median margin angle " << report.medianMarginAngleDegrees << ", sharp ends "
                                           << report.sharpMarginFraction;
     const MeshStats s = computeMeshStats(mesh);

@@ -63,7 +63,7 @@ TEST(ReconstructHardInputs, DuplicatesAreMergedAndTheSphereStaysClosed) {
         }
     }
     ReconstructionReport report;
-    const IndexedMesh m = reconstruct(c, {}, {}, &report);
+    const IndexedMesh m = reconstruct(c, {}, &report);
     EXPECT_EQ(report.duplicatePoints, extra);
     EXPECT_EQ(m.vertices.size(), base.size());
     const MeshStats s = computeMeshStats(m);

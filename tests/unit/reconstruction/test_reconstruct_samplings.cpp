@@ -54,7 +54,7 @@ void expectTargets(const test::SamplingFigures& f, const ReconstructionReport& r
 void check(const synth::StoneTool& truth, const PointCloud& cloud, double coverDistance, const std::string& what,
            const Expected& e = {}) {
     ReconstructionReport report;
-    const IndexedMesh mesh = reconstruct(cloud, {}, {}, &report);
+    const IndexedMesh mesh = reconstruct(cloud, {}, &report);
     const test::SamplingFigures f = test::measureAgainstTruth(mesh, truth.mesh, coverDistance, 0.1f);
     std::printf("%-30s %8zu points, layers %-3s: %s; %zu outliers left out, %zu points put in, %zu rings widened\n",
                 what.c_str(), cloud.size(), report.layersUsed ? "yes" : "no", f.line().c_str(), report.outlierPoints,

@@ -21,7 +21,7 @@ using test::fibonacciSphere;
 TEST(Reconstruct, SphereGivesAClosedOutwardMesh) {
     const PointCloud c = fibonacciSphere(20000, 10.f);
     ReconstructionReport report;
-    const IndexedMesh m = reconstruct(c, {}, {}, &report);
+    const IndexedMesh m = reconstruct(c, {}, &report);
     const MeshStats s = computeMeshStats(m);
     EXPECT_EQ(s.nonManifoldEdges, 0u);
     EXPECT_EQ(s.inconsistentEdges, 0u);
@@ -80,7 +80,7 @@ TEST(Reconstruct, SharpRimWithLayersHasNoTriangleAcrossTheBlade) {
     std::vector<Eigen::Vector3f> truth;
     const PointCloud c = lens(30.f, 20.f, 6000, truth, 0.005f);
     ReconstructionReport report;
-    const IndexedMesh m = reconstruct(c, {}, {}, &report);
+    const IndexedMesh m = reconstruct(c, {}, &report);
     EXPECT_TRUE(report.layersUsed) << "median margin angle " << report.medianMarginAngleDegrees;
     EXPECT_EQ(wrongTriangles(m, truth), 0u);
     const MeshStats s = computeMeshStats(m);

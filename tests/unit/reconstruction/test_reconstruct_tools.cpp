@@ -56,7 +56,7 @@ TEST_P(ToolReconstruction, MeetsTheQualityTargets) {
     const synth::SampledCloud scan = synth::sampleScan(truth.mesh, sample);
 
     ReconstructionReport report;
-    const IndexedMesh mesh = reconstruct(scan.cloud, {}, {}, &report);
+    const IndexedMesh mesh = reconstruct(scan.cloud, {}, &report);
     EXPECT_EQ(report.layersUsed, c.sharp) << "median margin angle " << report.medianMarginAngleDegrees;
 
     const MeshStats s = computeMeshStats(mesh);
