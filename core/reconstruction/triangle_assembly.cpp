@@ -118,19 +118,13 @@ bool TriangleAssembly::fits(const Triangle& t, bool checkSectors) const {
         const Eigen::Vector3f& fb = frame_[t[(k + 1) % 3]];
         if (nt.dot(fa) * nt.dot(fb) * fa.dot(fb) < 0.f) return false;
     }
-    return sectorFree(t[0], t[1], t[2]) && sectorFree(t[1], t[2], t[0]) && sectorFree(t[2], t[0], t[1]) &&
-           !(obstacle_ && obstacle_(t, true));
+    return sectorFree(t[0], t[1], t[2]) && sectorFree(t[1], t[2], t[0]) && sectorFree(t[2], t[0], t[1]);
 }
 
 void TriangleAssembly::insert(const Triangle& t) {
     const auto id = static_cast<std::uint32_t>(faces_.size());
     faces_.push_back(t);
     for (std::uint32_t v : t) vertexFaces_.push(v, id);
-}
-
-void TriangleAssembly::addFixedFaces(std::span<const Triangle> faces) {
-    faces_.reserve(faces_.size() + faces.size());
-    for (const Triangle& t : faces) insert(sortedCorners(t[0], t[1], t[2]));
 }
 
 void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uint32_t> toGlobal,
@@ -212,9 +206,7 @@ void TriangleAssembly::addPass(const LocalRings& rings, std::span<const std::uin
             // share an edge with a third, so only vertices that an earlier pass gave faces
             // need the test.
             const bool earlier = touched[t[0]] || touched[t[1]] || touched[t[2]];
-            // The obstacles (setObstacleTest) are the one test that a triangle away from
-            // every earlier face can fail.
-            if (earlier ? fits(t) : !(obstacle_ && obstacle_(t, true))) {
+            if (!earlier || fits(t)) {
                 insert(t);
                 ++counts_.byThree;
             } else {

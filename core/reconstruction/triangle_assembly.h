@@ -8,7 +8,6 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -34,23 +33,6 @@ public:
     // triangle of shared points only is left to that pass.
     void addPass(const LocalRings& rings, std::span<const std::uint32_t> toGlobal, std::span<const float> maxEdge,
                  std::span<const std::uint8_t> shared = {});
-
-    // Faces that are there already (hole filling: the mesh about a hole), taken as they are,
-    // without votes or tests, before any pass; later passes must fit against them. Not used by
-    // the reconstruction.
-    void addFixedFaces(std::span<const Triangle> faces);
-
-    // A test of triangles against what must not be cut (hole filling: the faces about the
-    // hole, which a triangle of points on both sides of a thin spike can lie over without
-    // sharing a vertex with them, so that no sector test sees it). Proposals it refuses are
-    // not taken, and closeSmallLoops takes a patch with such a face only where no other
-    // closes the gap (up to kObstacleLoopEdges edges; longer gaps are closed by area and
-    // folds alone: the test would run for every one of the m^3 / 6 triangles). Not used by
-    // the reconstruction. The test's second argument says whether the sectors about t's
-    // vertices were compared already (proposals; not in the closing), so that faces sharing
-    // a vertex with t need no test.
-    void setObstacleTest(std::function<bool(const Triangle&, bool)> cuts) { obstacle_ = std::move(cuts); }
-    static constexpr std::size_t kObstacleLoopEdges = 40;
 
     // Sets the normal about which a vertex's sectors are measured in the coming pass.
     void setFrameNormal(std::uint32_t v, const Eigen::Vector3f& n) { frame_[v] = n; }
@@ -149,7 +131,6 @@ private:
     bool lastRound_ = true;  // closeLoop closes a loop even with faces turned over
     std::vector<std::uint32_t> overlapping_;  // faces on the edges of a patch that only fits turned over
     std::vector<std::uint32_t> blockers_;  // faces in the way of a gap's patch (closeLoop)
-    std::function<bool(const Triangle&, bool)> obstacle_;
     std::size_t narrowMaxEdges_ = 0;
     VertexFans vertexFaces_;
     Counts counts_;

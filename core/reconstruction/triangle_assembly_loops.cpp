@@ -149,7 +149,6 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
     for (std::size_t i = 0; i < m; ++i) perimeter += (points_[loop[(i + 1) % m]] - points_[loop[i]]).norm();
     const double unit = static_cast<double>(m) * perimeter * perimeter;
     const double foldPenalty = 2.0 * static_cast<double>(m) * unit;
-    const bool checkObstacles = obstacle_ && m <= kObstacleLoopEdges;
     auto area = [&](std::size_t i, std::size_t j, std::size_t k) {
         const Eigen::Vector3f n = (points_[loop[j]] - points_[loop[i]]).cross(points_[loop[k]] - points_[loop[i]]);
         double a = 0.5 * n.norm();
@@ -157,9 +156,7 @@ bool TriangleAssembly::closeLoop(const std::vector<std::uint32_t>& loop) {
                           (i == 0 && k == m - 1 && foldsAt(loop[k], loop[i], n));
         const bool upsideDown = guardTurnedOver_ && n.dot(cornerNormal_[i]) < 0.f && n.dot(cornerNormal_[j]) < 0.f &&
                                 n.dot(cornerNormal_[k]) < 0.f;
-        // A face that cuts an obstacle is as wrong as a fold.
-        const bool cuts = checkObstacles && obstacle_({loop[i], loop[j], loop[k]}, false);
-        if (fold || cuts) a += foldPenalty;  // only when nothing else closes the loop
+        if (fold) a += foldPenalty;  // only when nothing else closes the loop
         if (upsideDown) a += unit;   // likewise, and before a fold
         return a;
     };

@@ -13,6 +13,68 @@ using namespace lithoscan;
 
 namespace {
 
+// Rings that propose exactly `faces`, each face by all three of its corners, as a pass's rings
+// would (local_delaunay.h): every vertex's fan walked from face to face, counter-clockwise,
+// with an open sector where the walk leaves the fan (a border, or where two pieces meet at
+// the vertex).
+LocalRings ringsOf(std::size_t vertices, const std::vector<Triangle>& faces) {
+    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> fan(vertices);  // face v -> a -> b
+    for (const Triangle& t : faces)
+        for (int k = 0; k < 3; ++k) fan[t[k]].emplace_back(t[(k + 1) % 3], t[(k + 2) % 3]);
+    LocalRings rings;
+    rings.offset.push_back(0);
+    for (const auto& f : fan) {
+        std::vector<bool> used(f.size(), false);
+        auto unusedFrom = [&](std::uint32_t a) -> std::int64_t {
+            for (std::size_t x = 0; x < f.size(); ++x)
+                if (!used[x] && f[x].first == a) return static_cast<std::int64_t>(x);
+            return -1;
+        };
+        for (std::size_t left = f.size(); left > 0;) {
+            // A chain starts where no unused face ends (a border), or anywhere in a closed fan.
+            std::size_t cur = f.size();
+            for (std::size_t x = 0; x < f.size() && cur == f.size(); ++x) {
+                if (used[x]) continue;
+                bool ends = false;
+                for (std::size_t y = 0; y < f.size(); ++y) ends = ends || (!used[y] && f[y].second == f[x].first);
+                if (!ends) cur = x;
+            }
+            for (std::size_t x = 0; x < f.size() && cur == f.size(); ++x)
+                if (!used[x]) cur = x;
+            const std::uint32_t first = f[cur].first;
+            rings.neighbor.push_back(first);
+            for (;;) {
+                used[cur] = true;
+                --left;
+                const std::uint32_t b = f[cur].second;
+                const std::int64_t next = unusedFrom(b);
+                rings.sectorOpen.push_back(0);
+                if (next >= 0) {
+                    rings.neighbor.push_back(b);
+                    cur = static_cast<std::size_t>(next);
+                    continue;
+                }
+                if (b != first) {  // the chain ends at a border: the sector after it is open
+                    rings.neighbor.push_back(b);
+                    rings.sectorOpen.push_back(1);
+                }
+                break;
+            }
+        }
+        rings.offset.push_back(static_cast<std::uint32_t>(rings.neighbor.size()));
+    }
+    return rings;
+}
+
+// An assembly holding exactly `faces` (all three corners agree on each), as after a pass.
+TriangleAssembly assemblyOf(const std::vector<Eigen::Vector3f>& points, const std::vector<Triangle>& faces) {
+    TriangleAssembly a(points, std::vector<Eigen::Vector3f>(points.size(), Eigen::Vector3f::UnitZ()));
+    std::vector<std::uint32_t> identity(points.size());
+    for (std::uint32_t i = 0; i < identity.size(); ++i) identity[i] = i;
+    a.addPass(ringsOf(points.size(), faces), identity, std::vector<float>(points.size(), 1e9f));
+    return a;
+}
+
 struct Scene {
     std::vector<Eigen::Vector3f> points;
     std::vector<Triangle> faces;
@@ -38,8 +100,8 @@ struct Scene {
                 if (v == from) v = to;
     }
     std::size_t afterGapPass() const {
-        TriangleAssembly a(points, std::vector<Eigen::Vector3f>(points.size(), Eigen::Vector3f::UnitZ()));
-        a.addFixedFaces(faces);
+        TriangleAssembly a = assemblyOf(points, faces);
+        EXPECT_EQ(a.triangleCount(), faces.size());
         a.closeSmallLoops(0);
         return a.takeTriangles().size();
     }
@@ -84,8 +146,8 @@ TEST(TriangleAssembly, SmallGapsStrungTogetherAtVerticesAreEachClosed) {
                 kept.push_back(s.faces[2 * (j * n + i) + 1]);
             }
     s.faces = kept;
-    TriangleAssembly a(s.points, std::vector<Eigen::Vector3f>(s.points.size(), Eigen::Vector3f::UnitZ()));
-    a.addFixedFaces(s.faces);
+    TriangleAssembly a = assemblyOf(s.points, s.faces);
+    EXPECT_EQ(a.triangleCount(), s.faces.size());
     EXPECT_EQ(a.closeSmallLoops(10), 6u);
     EXPECT_EQ(a.takeTriangles().size(), 2u * n * n);
 }
@@ -112,8 +174,8 @@ std::vector<Triangle> seamWithFacesTurnedOver(Eigen::Vector3f shift, TriangleAss
     std::vector<std::uint8_t> seam(s.points.size(), 0);
     for (int j = 3; j <= 7; ++j)
         for (int i = 3; i <= 7; ++i) seam[static_cast<std::size_t>(j * 11 + i)] = 1;
-    TriangleAssembly a(s.points, std::vector<Eigen::Vector3f>(s.points.size(), Eigen::Vector3f::UnitZ()));
-    a.addFixedFaces(s.faces);
+    TriangleAssembly a = assemblyOf(s.points, s.faces);
+    EXPECT_EQ(a.triangleCount(), s.faces.size());
     a.closeSmallLoops(10, 120, seam);
     *counts = a.counts();
     return a.takeTriangles();
