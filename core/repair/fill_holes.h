@@ -5,8 +5,8 @@
 //   (1) holes from boundary edges (hole_detection.h); a size limit leaves larger openings
 //       (an unscanned underside) alone
 //   (2)-(5) initial point, vertex couples, candidate points, sphere rule (vertex_coupling.h)
-//   (6) triangulation of the new points with the border by the reconstruction's rings and
-//       assembly, repeated until the hole is closed (hole_patch.h)
+//   (6) the border closed by loop triangulation and the new points put in by splits and
+//       Delaunay flips, repeated until the hole is closed (hole_patch.h, patch_insertion.h)
 //   then Laplacian smoothing of the new points with the border fixed, and optionally fairing
 //   (smoothing.h).
 // Holes are filled in parallel; the result does not depend on the number of threads.

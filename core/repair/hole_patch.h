@@ -1,24 +1,23 @@
 // Step (6) of the seed paper's hole filling (section V) and its repetition: the new points of
-// a hole (vertex_coupling.h) and its border are triangulated by the reconstruction's own
-// machinery (Gopi's local Delaunay rings, local_delaunay.h, and the triangle assembly,
-// triangle_assembly.h), "repeatedly until all holes on the surface are filled", and the new
-// points are smoothed with the border fixed (smoothing.h).
+// a hole (vertex_coupling.h) and its border are triangulated "repeatedly until all holes on
+// the surface are filled", and the new points are smoothed with the border fixed
+// (smoothing.h).
 //
-// How the reconstruction is put to work on a hole: the faces around the hole (the ring of
-// faces at its border vertices) go into the assembly first as fixed faces, so the patch's
-// triangles must fit against them exactly as reconstruction's triangles fit against each other
-// (each edge at most two faces, no overlapping sectors about a vertex).
-// Then the rings of the border and new points propose the patch. The frames are the
-// surface's own normals: area-weighted face normals at the border, and for a new point those
-// of the nearest border vertices, so a border that is not planar (a hole over a ridge or next
-// to a sharp margin) is triangulated in the tangent planes of its own parts. What the rings
-// leave open (a gap of a non-convex or long thin hole, where couples cross outside or run
-// along the hole) is a smaller hole of the next round: coupled, triangulated and closed the
-// same way, the smallest without new points by loop triangulation (mesh/loop_triangulation.h:
-// the minimum-area patch of proper faces), or where no such patch fits (a loop round a thin
-// margin whose vertices are joined by edges elsewhere) by a fan to a new point at its centre,
-// after taking out the patch faces beside it. No face without area against its edges is ever
-// emitted (HolePatchOptions::minFaceShape).
+// Each round, per loop: the couples' points (steps (2)-(5)); the loop closed by loop
+// triangulation (mesh/loop_triangulation.h: the minimum-area patch of proper faces), held to
+// the plane of the surface's mean normal along it where the loop is simple there (only faces
+// that turn the loop's way: a plane triangulation, so the points go in without folds), a loop
+// longer than closePieceUpTo cut by chords first; then the points put into that closing by
+// face and edge splits with Lawson flips restricted to it (patch_insertion.h). The faces about
+// the hole that a patch face could pass under (steep or folded in the plane, a spike's tip)
+// are obstacles (patch_obstacles.h): a planar closing that cuts one is closed again in space,
+// and patch faces that cut one are replaced by a closing that tests every obstacle. What stays
+// open (a loop no patch of proper faces closes; across a sharp edge the crease's other side) is
+// the next round's; where no patch without new points fits (a loop round a thin margin whose
+// vertices are joined by edges elsewhere) a fan to a new point at its centre, after taking out
+// the patch faces beside it. No face without area against its edges is ever emitted
+// (HolePatchOptions::minFaceShape). Until issue 17 the reconstruction's rings and triangle
+// assembly (with fixed faces and an obstacle hook) made the patch; repair no longer uses them.
 #pragma once
 
 #include <cstddef>
@@ -42,7 +41,7 @@ struct HolePatchOptions {
     // before its minimum-area closing (whose cost grows with the cube of the length).
     std::size_t closePieceUpTo = 64;
     // No face is emitted whose twice area is below this times its longest edge squared (the
-    // rings' proposals and the closing alike: mesh/loop_triangulation.h).
+    // closing, the splits and the flips alike: mesh/loop_triangulation.h).
     double minFaceShape = 1e-3;
     // Fail fast: when after a round the border still open has more edges than this times the
     // hole's own, the hole is given up (left as it was, no patch; 0: never).
