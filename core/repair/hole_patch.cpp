@@ -888,10 +888,12 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     std::vector<std::uint8_t> free(local.pts.size(), 0);
     for (std::size_t v = 0; v < local.pts.size(); ++v)
         free[v] = local.global[v] == kNone && (v >= crease.size() || !crease[v]) ? 1 : 0;
-    // One adjacency for both (the faces do not change any more).
-    const Adjacency adj = adjacency(local.pts.size(), local.faces);
-    laplacianSmooth(local.pts, local.faces, adj, free, o.smoothingIterations);
-    if (o.fair) {
+    // One adjacency for both (the faces do not change any more); none when no point is free
+    // (most punched holes: closed without new points).
+    const bool anyFree = std::find(free.begin(), free.end(), std::uint8_t{1}) != free.end();
+    const Adjacency adj = anyFree ? adjacency(local.pts.size(), local.faces) : Adjacency{};
+    if (anyFree) laplacianSmooth(local.pts, local.faces, adj, free, o.smoothingIterations);
+    if (o.fair && anyFree) {
         // Next to a crease carried across, the new points stay where smoothing put them: the
         // bi-Laplacian reaches over the fixed crease to the other side's points and rounds the
         // sharp edge off (the ball across the knife's edge: 0.052 mm faired, 0.008 smoothed).
