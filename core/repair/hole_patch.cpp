@@ -768,6 +768,7 @@ bool fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loop
         po.minBorderGap = 0.25 * c.meanEdgeLength;
         po.inPlane = planar;
         po.cell = c.meanEdgeLength;
+        po.flipFirst = true;
         insertIntoPatch(local.pts, uv, local.faces, region, ids, po);
         // Faces left between border vertices only that span more than 1.5 l (the closing's,
         // where the sphere rule kept the new points off a stretch of the border): their
@@ -786,8 +787,10 @@ bool fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loop
             extra.push_back(local.add(centre, kNone, true));
             uv.push_back(at);
         }
-        if (!extra.empty())
+        if (!extra.empty()) {
+            po.flipFirst = false;  // Delaunay already, from the points' own insertion
             insertIntoPatch(local.pts, uv, local.faces, region, extra, po);
+        }
         replaceFacesThatCut(local, region, c.meanEdgeLength, suspects, o);
     }
     return progressed;

@@ -268,8 +268,9 @@ PatchInsertionReport insertIntoPatch(std::span<const Eigen::Vector3f> points, st
     P.flipBudget = 16 * (faces.size() - regionStart + 2 * insert.size()) + 64;
     // The closing's minimum-area faces are long and thin across a large hole: flipped to
     // Delaunay first, so that the walk crosses few of them and the splits start from fair faces.
-    for (std::size_t f = regionStart; f < faces.size(); ++f)
-        for (int k = 0; k < 3; ++k) push(P, faces[f][k], faces[f][(k + 1) % 3]);
+    if (o.flipFirst)
+        for (std::size_t f = regionStart; f < faces.size(); ++f)
+            for (int k = 0; k < 3; ++k) push(P, faces[f][k], faces[f][(k + 1) % 3]);
     delaunayFlips(P);
     std::uint32_t start = static_cast<std::uint32_t>(regionStart);
     for (std::uint32_t v : insert) {

@@ -52,6 +52,9 @@ struct PatchInsertionOptions {
     // Cell size (mm) of the grid over `plane` that gives each walk a start near its point,
     // a face made lately in the point's cell (0: the last point's face).
     double cell = 0;
+    // Flip the patch as it is to Delaunay before the first point (a fresh closing); false when
+    // it is Delaunay already (points added to a patch this function made).
+    bool flipFirst = true;
 };
 
 struct PatchInsertionReport {
