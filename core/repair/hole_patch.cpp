@@ -463,7 +463,9 @@ std::vector<std::vector<std::uint32_t>> cutByChords(const Local& local, const st
                 const std::size_t j = (i + d) % m;
                 if (l[i] != l[j]) candidates.push_back({(pos[i] - pos[j]).squaredNorm(), {std::uint32_t(i), std::uint32_t(j)}});
             }
-        std::sort(candidates.begin(), candidates.end());
+        // Only the shortest few are ever tried.
+        const std::size_t tried = std::min<std::size_t>(candidates.size(), 256);
+        std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(tried), candidates.end());
         auto inside = [&](const Eigen::Vector2f& p) {  // even-odd
             bool in = false;
             for (std::size_t e = 0; e < m; ++e) {
@@ -475,8 +477,7 @@ std::vector<std::vector<std::uint32_t>> cutByChords(const Local& local, const st
             return in;
         };
         bool cut = false;
-        const std::size_t tries = std::min<std::size_t>(candidates.size(), 256);
-        for (std::size_t c = 0; c < tries && !cut; ++c) {
+        for (std::size_t c = 0; c < tried && !cut; ++c) {
             const auto [i, j] = candidates[c].second;
             if (isEdge(l[i], l[j]) || !inside(0.5f * (q[i] + q[j]))) continue;
             bool clear = true;

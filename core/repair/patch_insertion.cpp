@@ -34,12 +34,15 @@ struct Patch {
     HalfEdgeTable table;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> stack;
     std::size_t flips = 0, flipBudget = 0;
+    // The point just put in, while its flips run: a flip then only needs the two edges of
+    // the quad opposite it tested again (Lawson's insertion); kNoFace: all four.
+    std::uint32_t apex = UINT32_MAX;
 
     Patch(std::span<const Eigen::Vector3f> p, std::span<const Eigen::Vector2f> plane, std::vector<Triangle>& f,
-          std::size_t start, const PatchInsertionOptions& opt)
+          std::size_t start, const PatchInsertionOptions& opt, std::size_t moreFaces)
         : pts(p), uv(opt.inPlane ? plane : std::span<const Eigen::Vector2f>()), hint(plane),
           inverseCell(opt.cell > 0 && !plane.empty() ? 1.f / static_cast<float>(opt.cell) : 0.f), faces(f),
-          regionStart(start), o(opt), table(3 * f.size() + 64) {
+          regionStart(start), o(opt), table(3 * (f.size() + moreFaces) + 64) {
         for (std::uint32_t i = 0; i < faces.size(); ++i) link(i);
     }
 
@@ -184,7 +187,9 @@ bool flipIfNotDelaunay(Patch& P, std::uint32_t a, std::uint32_t b) {
     P.faces[f1] = t1, P.faces[f2] = t2;
     P.link(f1), P.link(f2);
     ++P.flips;
-    push(P, a, d), push(P, d, b), push(P, b, c), push(P, c, a);
+    if (P.apex == c) push(P, a, d), push(P, d, b);
+    else if (P.apex == d) push(P, b, c), push(P, c, a);
+    else push(P, a, d), push(P, d, b), push(P, b, c), push(P, c, a);
     return true;
 }
 
@@ -263,7 +268,7 @@ PatchInsertionReport insertIntoPatch(std::span<const Eigen::Vector3f> points, st
         report.skipped = insert.size();
         return report;
     }
-    Patch P(points, plane, faces, regionStart, o);
+    Patch P(points, plane, faces, regionStart, o, 2 * insert.size());
     // Each point adds two faces and a few flips; the budget only stops a cycle.
     P.flipBudget = 16 * (faces.size() - regionStart + 2 * insert.size()) + 64;
     // The closing's minimum-area faces are long and thin across a large hole: flipped to
@@ -285,7 +290,9 @@ PatchInsertionReport insertIntoPatch(std::span<const Eigen::Vector3f> points, st
         ++report.inserted;
         start = made;
         if (P.inverseCell > 0) P.recent.assign(P.cellOf(v), made);
+        P.apex = v;
         delaunayFlips(P);
+        P.apex = UINT32_MAX;
     }
     // A last pass over every inner edge: an edge a refused flip (a sliver, a bend) left
     // behind can be flippable now that its neighbours changed.
