@@ -203,33 +203,120 @@ OrientationReport orientByFlooding(std::vector<Triangle>& faces, ForNeighbours f
         return runs(faces[g], b, a);
     };
     std::vector<std::uint8_t> twisted;  // faces cut out at twists (see below); empty: none
-    std::vector<std::uint32_t> queue;
-    queue.reserve(1024);
-    // Each part from its lowest face, breadth-first; faces cut at twists are left out.
+    // Each part from its lowest face, breadth-first; faces cut at twists are left out. The
+    // faces come in blocks (in the order of their corners, which the callers keep spatial),
+    // flooded in parallel within each block; the pieces a part leaves in the blocks are then
+    // joined across the blocks' seams, each piece flipped whole where its neighbour across a
+    // seam disagrees with it. On a surface that can be oriented this is the serial flood's
+    // result; where it cannot, the edges left disagreeing are where a seam or a front met.
     auto flood = [&] {
-        std::vector<std::uint8_t> seen(nf, 0);
-        report.components = 0;
-        auto out = [&](std::uint32_t f) { return seen[f] || (!twisted.empty() && twisted[f]); };
-        for (std::uint32_t seed = 0; seed < nf; ++seed) {
-            if (out(seed)) continue;
-            const auto part = static_cast<std::uint32_t>(report.components++);
-            seen[seed] = 1;
-            queue.assign({seed});
-            for (std::size_t head = 0; head < queue.size(); ++head) {
-                const std::uint32_t f = queue[head];
-                if (component) (*component)[f] = part;
-                forNeighbours(f, [&](std::uint32_t g, int slot) {
-                    if (out(g)) return;
-                    seen[g] = 1;
-                    if (!agrees(f, g, slot)) {
-                        std::swap(faces[g][1], faces[g][2]);
-                        state[g] = state[g] == 2 ? 1 : 2;
-                        ++report.flippedFaces;
+        constexpr std::size_t kBlock = 65536;
+        const std::size_t blocks = (nf + kBlock - 1) / kBlock;
+        auto cut = [&](std::uint32_t f) { return !twisted.empty() && twisted[f]; };
+        constexpr std::uint32_t kNone = UINT32_MAX;
+        std::vector<std::uint32_t> piece(nf, kNone);  // the lowest face of f's piece in its block
+        struct Seam {
+            std::uint32_t a, b;  // two pieces
+            bool agree;          // whether their faces across the seam agree as they stand
+        };
+        std::vector<std::vector<Seam>> seams(blocks);
+        std::vector<std::size_t> flipped(blocks, 0);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+            std::vector<std::uint32_t> queue;
+            for (std::size_t b = r.begin(); b != r.end(); ++b) {
+                const auto lo = static_cast<std::uint32_t>(b * kBlock);
+                const auto hi = static_cast<std::uint32_t>(std::min(nf, (b + 1) * kBlock));
+                for (std::uint32_t seed = lo; seed < hi; ++seed) {
+                    if (cut(seed) || piece[seed] != kNone) continue;
+                    piece[seed] = seed;
+                    queue.assign({seed});
+                    for (std::size_t head = 0; head < queue.size(); ++head) {
+                        const std::uint32_t f = queue[head];
+                        forNeighbours(f, [&](std::uint32_t g, int slot) {
+                            if (g < lo || g >= hi || cut(g) || piece[g] != kNone) return;
+                            piece[g] = seed;
+                            if (!agrees(f, g, slot)) {
+                                std::swap(faces[g][1], faces[g][2]);
+                                state[g] = state[g] == 2 ? 1 : 2;
+                                ++flipped[b];
+                            }
+                            queue.push_back(g);
+                        });
                     }
-                    queue.push_back(g);
-                });
+                }
             }
+        });
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+            for (std::size_t b = r.begin(); b != r.end(); ++b) {
+                const auto lo = static_cast<std::uint32_t>(b * kBlock);
+                const auto hi = static_cast<std::uint32_t>(std::min(nf, (b + 1) * kBlock));
+                for (std::uint32_t f = lo; f < hi; ++f) {
+                    if (cut(f)) continue;
+                    forNeighbours(f, [&](std::uint32_t g, int slot) {
+                        if (g < hi || cut(g)) return;  // each seam edge once, from its lower block
+                        seams[b].push_back({piece[f], piece[g], agrees(f, g, slot)});
+                    });
+                }
+            }
+        });
+        // Pieces joined in seam order (blocks, then faces), with the parity of each piece to the
+        // lowest of its part; a seam that closes a cycle the wrong way is left disagreeing.
+        std::vector<std::uint32_t> parent(nf, kNone);
+        std::vector<std::uint8_t> parity(nf, 0);  // to the parent
+        for (std::uint32_t f = 0; f < nf; ++f)
+            if (piece[f] == f) parent[f] = f;
+        auto find = [&](std::uint32_t x) {
+            std::uint8_t p = 0;
+            std::uint32_t top = x;
+            while (parent[top] != top) {
+                p ^= parity[top];
+                top = parent[top];
+            }
+            for (std::uint8_t px = p; parent[x] != x;) {  // path compression
+                const std::uint32_t next = parent[x];
+                const std::uint8_t pn = px ^ parity[x];
+                parent[x] = top;
+                parity[x] = px;
+                x = next;
+                px = pn;
+            }
+            return std::pair{top, p};
+        };
+        for (const auto& list : seams)
+            for (const Seam& s : list) {
+                const auto [ra, pa] = find(s.a);
+                const auto [rb, pb] = find(s.b);
+                const std::uint8_t across = s.agree ? 0 : 1;
+                if (ra == rb) continue;
+                const std::uint32_t low = std::min(ra, rb), high = std::max(ra, rb);
+                parent[high] = low;  // a part's root is its lowest face
+                parity[high] = pa ^ pb ^ across;
+            }
+        // Each piece's flip and part, then every face's, in parallel.
+        std::vector<std::uint8_t> flip(nf, 0);
+        std::vector<std::uint32_t> partOf(nf, kNone);
+        report.components = 0;
+        for (std::uint32_t f = 0; f < nf; ++f) {
+            if (piece[f] != f) continue;
+            const auto [root, p] = find(f);
+            flip[f] = p;
+            if (root == f) partOf[f] = static_cast<std::uint32_t>(report.components++);
         }
+        for (std::uint32_t f = 0; f < nf; ++f)
+            if (piece[f] == f) partOf[f] = partOf[parent[f]];
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+            for (std::size_t b = r.begin(); b != r.end(); ++b) {
+                for (std::size_t f = b * kBlock, end = std::min(nf, (b + 1) * kBlock); f < end; ++f) {
+                    if (piece[f] == kNone) continue;
+                    if (component) (*component)[f] = partOf[piece[f]];
+                    if (!flip[piece[f]]) continue;
+                    std::swap(faces[f][1], faces[f][2]);
+                    state[f] = state[f] == 2 ? 1 : 2;
+                    ++flipped[b];
+                }
+            }
+        });
+        for (std::size_t n : flipped) report.flippedFaces += n;
         // A face cut at a twist is a part of its own.
         for (std::uint32_t f = 0; f < nf && !twisted.empty(); ++f)
             if (twisted[f] && component) (*component)[f] = static_cast<std::uint32_t>(report.components++);

@@ -189,3 +189,43 @@ TEST(Orientation, ATwistIsCutWhereItIsNotWhereTheFloodMeetsItself) {
     std::printf("plain flood: %zu faces disagree; with positions: %zu cut (%zu at twists)\n", rp.conflictingFaces.size(),
                 rl.conflictingFaces.size(), rl.twistedFaces);
 }
+
+TEST(Orientation, PartsThatSpanBlocksAreFloodedAsOne) {
+    // The flood runs in blocks of 65,536 faces and joins the pieces across the blocks' seams:
+    // a grid of 40,000 faces in shuffled order (pieces of one face or a few, seams everywhere)
+    // and a second grid whose faces alternate with it come out as two parts, each consistent,
+    // each oriented as its lowest face came, numbered by their lowest faces.
+    std::vector<Triangle> a = grid(200, 100), b = grid(150, 100, 1'000'000);
+    std::mt19937 rng(5);
+    std::shuffle(a.begin(), a.end(), rng);
+    std::vector<Triangle> faces;
+    std::vector<std::uint32_t> expected;
+    for (std::size_t i = 0; i < std::max(a.size(), b.size()); ++i) {
+        if (i < b.size()) {
+            faces.push_back(b[i]);
+            expected.push_back(0);
+        }
+        if (i < a.size()) {
+            faces.push_back(a[i]);
+            expected.push_back(1);
+        }
+    }
+    flipSome(faces, 13);
+    const Triangle firstOfB = faces[0], firstOfA = faces[1];
+    std::vector<std::uint32_t> part;
+    const OrientationReport r = makeOrientationConsistent(faces, acrossOf(faces), &part);
+    EXPECT_EQ(r.components, 2u);
+    EXPECT_EQ(r.conflictingEdges, 0u);
+    EXPECT_EQ(disagreeingEdges(faces), 0u);
+    EXPECT_EQ(faces[0], firstOfB);
+    EXPECT_EQ(faces[1], firstOfA);
+    EXPECT_EQ(part, expected);
+}
+
+TEST(Orientation, AHalfTwistAcrossBlocksIsOneConflict) {
+    std::vector<Triangle> a = moebius(40'000);  // 80,000 faces: two blocks
+    flipSome(a, 17);
+    const OrientationReport r = makeOrientationConsistent(a, acrossOf(a));
+    EXPECT_EQ(r.conflictingEdges, 1u);
+    EXPECT_EQ(disagreeingEdges(a), 1u);
+}
