@@ -715,6 +715,14 @@ bool fillRound(Local& local, const std::vector<std::vector<std::uint32_t>>& loop
         // The closing in the plane of the surface's mean normal when the loop is simple there:
         // only faces that turn the loop's way, so the patch is a plane triangulation and the
         // points go in without folds. Else in space.
+        if (ids.empty() && loop.size() == 3) {
+            // A loop of three has one patch, its own triangle: nothing for a plane to choose.
+            std::vector<std::vector<std::uint32_t>> single{loop};
+            const std::size_t faces = local.faces.size();
+            const bool dropped = closeSmall(local, single, o.finalCloseUpTo, o);
+            progressed = progressed || dropped || single.empty() || local.faces.size() > faces;
+            continue;
+        }
         const std::vector<std::uint32_t> oriented = againstTheFaces(local, loop);
         std::vector<Eigen::Vector3f> opos, onrm;
         // (The mesh's normals only: a crease's points have the other side's patch about them.)
