@@ -21,8 +21,8 @@ namespace lithoscan::cli {
 void addReconstructCommand(CLI::App& root) {
     struct Options {
         std::string in, out, layers = "auto";
-        std::size_t k = ReconstructionOptions{}.k;
-        float mu = ReconstructionOptions{}.mu;
+        std::size_t k = recon::ReconstructionOptions{}.k;
+        float mu = recon::ReconstructionOptions{}.mu;
         int threads = 0;
         bool json = false;
         bool fillHoles = false;
@@ -45,13 +45,13 @@ void addReconstructCommand(CLI::App& root) {
     cmd->add_flag("--json", opt->json, "Print points, triangles, seconds per stage and topology as JSON");
     cmd->callback([opt] {
         const auto limit = limitThreads(opt->threads);
-        ReconstructionOptions o;
+        recon::ReconstructionOptions o;
         o.k = opt->k;
         o.mu = opt->mu;
-        o.layers = opt->layers == "on" ? LayerMode::On : opt->layers == "off" ? LayerMode::Off : LayerMode::Automatic;
+        o.layers = opt->layers == "on" ? recon::LayerMode::On : opt->layers == "off" ? recon::LayerMode::Off : recon::LayerMode::Automatic;
         const PointCloud cloud = readPointCloud(opt->in);
-        ReconstructionReport r;
-        IndexedMesh mesh = reconstruct(cloud, o, &r);
+        recon::ReconstructionReport r;
+        IndexedMesh mesh = recon::reconstruct(cloud, o, &r);
         HoleFillingReport filled;
         if (opt->fillHoles) filled = fillHoles(mesh, opt->fill.options());
         writeMesh(opt->out, mesh);

@@ -163,8 +163,8 @@ ImportReport importFile(Catalogue& catalogue, const std::filesystem::path& file,
         if (mesh.triangles.empty()) {
             if (mesh.vertices.size() < 4) throw IoError(file, "holds neither faces nor enough points to make a surface");
             cloud = mesh.vertices.clone();
-            ReconstructionReport rr;
-            mesh = reconstruct(*cloud, {}, &rr);
+            recon::ReconstructionReport rr;
+            mesh = recon::reconstruct(*cloud, {}, &rr);
             const HoleFillingReport hr = fillHoles(mesh);
             report.reconstructed = true;
             provenance.stages.push_back({"reconstruction", "{}", "{\"triangles\": " + std::to_string(rr.triangles) + "}", ""});

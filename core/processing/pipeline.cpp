@@ -68,13 +68,13 @@ void runStages(const PointCloud& board, const Group& g, const PipelineOptions& o
 
         stage = "reconstruction";
         t.restart();
-        ReconstructionReport rr;
+        recon::ReconstructionReport rr;
         // Reconstruction orients faces towards the heads that saw the points; the heads' view
         // directions are board directions, so it runs on the board-frame points and the mesh is
         // moved to the artifact frame afterwards, like the cloud.
         PointCloud boardFrame = merged.clone();
         toBoardFrame(boardFrame, r.frame);
-        IndexedMesh mesh = reconstruct(boardFrame, o.reconstruction, &rr, progress.sub(0.1, o.fillHoles ? 0.8 : 1.0));
+        IndexedMesh mesh = recon::reconstruct(boardFrame, o.reconstruction, &rr, progress.sub(0.1, o.fillHoles ? 0.8 : 1.0));
         boardFrame = PointCloud{};
         r.layersUsed = rr.layersUsed;
         r.seconds.reconstruct = t.seconds();

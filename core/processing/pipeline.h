@@ -37,7 +37,7 @@ namespace lithoscan::proc {
 
 struct PipelineOptions {
     MergeOptions merge;
-    ReconstructionOptions reconstruction;
+    recon::ReconstructionOptions reconstruction;
     bool fillHoles = true;
     HoleFillingOptions holes;
     std::size_t inFlight = 0;  // artifacts held at once; 0: twice the worker threads

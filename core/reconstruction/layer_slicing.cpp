@@ -10,7 +10,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
-namespace lithoscan {
+namespace lithoscan::recon {
 namespace {
 
 struct SlicePoint {
@@ -236,4 +236,4 @@ bool needsLayers(const LayerSplit& split, const LayerSlicingOptions& o) {
     return split.measuredEnds > 0 && split.sharpEndsFraction() >= o.sharpFraction;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

@@ -19,7 +19,7 @@
 
 #include <Eigen/Core>
 
-namespace lithoscan {
+namespace lithoscan::recon {
 
 struct LayerSlicingOptions {
     float sliceThicknessFactor = 2.f;   // times the mean spacing (the paper's choice)
@@ -47,4 +47,4 @@ LayerSplit splitIntoLayers(std::span<const Eigen::Vector3f> points, float meanSp
 // The decision of `--layers auto`.
 bool needsLayers(const LayerSplit& split, const LayerSlicingOptions& options = {});
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

@@ -10,7 +10,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-namespace lithoscan {
+namespace lithoscan::recon {
 
 void tangentBasis(const Eigen::Vector3f& n, Eigen::Vector3f& u, Eigen::Vector3f& v) noexcept {
     // Cross with the axis least aligned with n: stable, and the same for the same n.
@@ -227,4 +227,4 @@ LocalRings computeLocalRings(std::span<const Eigen::Vector3f> points, std::span<
     return rings;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

@@ -20,7 +20,7 @@
 #include "base/progress.h"
 #include "geometry/knn_index.h"
 
-namespace lithoscan {
+namespace lithoscan::recon {
 
 struct LocalDelaunayOptions {
     // Radius factor of the sphere of influence (the paper's m). Larger closes more gaps in
@@ -68,4 +68,4 @@ LocalRings computeLocalRings(std::span<const Eigen::Vector3f> points, std::span<
                              const LocalDelaunayOptions& options, const Progress& progress = {},
                              const MoreCandidates* moreCandidates = nullptr, std::size_t* widened = nullptr);
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

@@ -11,7 +11,7 @@
 
 #include "geometry/knn_index.h"
 
-namespace lithoscan {
+namespace lithoscan::recon {
 namespace {
 
 // A new face may turn from the face it comes from by at most 75 degrees (noise of half the
@@ -269,4 +269,4 @@ PointInsertionReport insertLeftOutPoints(std::span<const Eigen::Vector3f> points
     return report;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

@@ -19,7 +19,7 @@
 #include "geometry/knn_index.h"
 #include "mesh/indexed_mesh.h"
 
-namespace lithoscan {
+namespace lithoscan::recon {
 
 struct PointInsertionOptions {
     float maxHeight = 3.f;     // in units of the point's local spacing
@@ -39,4 +39,4 @@ PointInsertionReport insertLeftOutPoints(std::span<const Eigen::Vector3f> points
                                          std::span<const float> spacing, std::vector<Triangle>& faces,
                                          const PointInsertionOptions& options = {});
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

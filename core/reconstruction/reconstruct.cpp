@@ -22,7 +22,7 @@
 #include "reconstruction/reconstruction.h"
 #include "reconstruction/triangle_assembly.h"
 
-namespace lithoscan {
+namespace lithoscan::recon {
 namespace {
 
 // Local spacing s of the sphere of influence, measured so that it means the same on any
@@ -495,4 +495,4 @@ IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& o,
     return mesh;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

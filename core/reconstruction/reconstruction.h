@@ -27,7 +27,7 @@
 #include "reconstruction/layer_slicing.h"
 #include "reconstruction/local_delaunay.h"
 
-namespace lithoscan {
+namespace lithoscan::recon {
 
 enum class LayerMode { Automatic, On, Off };
 
@@ -70,4 +70,4 @@ struct ReconstructionReport {
 IndexedMesh reconstruct(const PointCloud& cloud, const ReconstructionOptions& options = {},
                         ReconstructionReport* report = nullptr, const Progress& progress = {});
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

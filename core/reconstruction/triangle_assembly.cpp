@@ -15,7 +15,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-namespace lithoscan {
+namespace lithoscan::recon {
 namespace {
 
 constexpr float kTwoPi = 2.f * std::numbers::pi_v<float>;
@@ -563,4 +563,4 @@ bool TriangleAssembly::upsideDown(const Triangle& t, std::uint32_t self) const {
 
 
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

@@ -19,7 +19,7 @@
 #include "reconstruction/local_delaunay.h"
 #include "reconstruction/vertex_fans.h"
 
-namespace lithoscan {
+namespace lithoscan::recon {
 
 class TriangleAssembly {
 public:
@@ -136,4 +136,4 @@ private:
     Counts counts_;
 };
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

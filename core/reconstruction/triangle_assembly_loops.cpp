@@ -14,7 +14,7 @@
 
 #include <Eigen/Geometry>
 
-namespace lithoscan {
+namespace lithoscan::recon {
 
 std::size_t TriangleAssembly::closeGaps(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& gapEdges,
                                         std::size_t maxEdges, std::size_t seamMaxEdges,
@@ -272,4 +272,4 @@ void TriangleAssembly::splitAtRepeats(const std::vector<std::uint32_t>& walk,
     pieces.push_back(std::move(stack));
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

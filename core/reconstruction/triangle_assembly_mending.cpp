@@ -9,7 +9,7 @@
 
 #include <Eigen/Geometry>
 
-namespace lithoscan {
+namespace lithoscan::recon {
 
 std::size_t TriangleAssembly::turnOverUpsideDownFaces(std::span<const std::uint8_t> seam) {
     // A patch face that points away from the surface at all three corners (a gap whose sides
@@ -160,4 +160,4 @@ bool TriangleAssembly::replaceRegion(const std::vector<std::uint32_t>& region, s
     return false;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace lithoscan {
+namespace lithoscan::recon {
 
 VertexFans::VertexFans(std::size_t vertices) : slots_(vertices) {}
 
@@ -35,4 +35,4 @@ void VertexFans::truncate(std::size_t v, std::size_t count) noexcept {
     else s.count = static_cast<std::uint32_t>(std::min<std::size_t>(count, s.count));
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

@@ -12,7 +12,7 @@
 #include <span>
 #include <vector>
 
-namespace lithoscan {
+namespace lithoscan::recon {
 
 class VertexFans {
 public:
@@ -51,4 +51,4 @@ private:
     std::vector<std::vector<std::uint32_t>> spill_;
 };
 
-}  // namespace lithoscan
+}  // namespace lithoscan::recon

@@ -325,7 +325,7 @@ struct StageFigures {
     bool layersUsed = false;
 };
 
-StageFigures stagesOf(const ReconstructionReport& r) {
+StageFigures stagesOf(const recon::ReconstructionReport& r) {
     return {r.secondsNeighbours, r.secondsNormals,     r.secondsLayers, r.secondsRings, r.secondsAssembly,
             r.secondsGaps,       r.secondsOrientation, r.secondsTotal,  r.layersUsed};
 }
@@ -384,11 +384,11 @@ Measurement measureLithoscan(const PreparedCloud& p, const Options& o) {
         const bool measureTheMesh = i == 0;  // the output does not change between runs
         runs.push_back(runFiguresInChild<StepFigures>(
             [&](StepMeter& meter) {
-                warmUp([&] { reconstruct(p.warmup); });
+                warmUp([&] { recon::reconstruct(p.warmup); });
                 StepFigures f{};
-                ReconstructionReport report;
+                recon::ReconstructionReport report;
                 meter.start();
-                const IndexedMesh mesh = reconstruct(p.cloud, ReconstructionOptions{}, &report);
+                const IndexedMesh mesh = recon::reconstruct(p.cloud, recon::ReconstructionOptions{}, &report);
                 meter.stop();
                 f.stages = stagesOf(report);
                 if (measureTheMesh) f.mesh = measureMesh(mesh, p, false);

@@ -19,6 +19,7 @@
 #include "synthetic/stone_tool.h"
 
 using namespace lithoscan;
+using namespace lithoscan::recon;
 
 namespace {
 

@@ -21,6 +21,7 @@
 #include "synthetic/tool_types.h"
 
 using namespace lithoscan;
+using namespace lithoscan::recon;
 
 namespace {
 

@@ -11,6 +11,7 @@
 #include "mesh/mesh_stats.h"
 
 using namespace lithoscan;
+using namespace lithoscan::recon;
 
 namespace {
 

@@ -15,6 +15,7 @@
 #include "synthetic/tool_types.h"
 
 using namespace lithoscan;
+using namespace lithoscan::recon;
 
 namespace {
 

@@ -10,6 +10,7 @@
 #include <cstdio>
 
 using namespace lithoscan;
+using namespace lithoscan::recon;
 
 namespace {
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 using namespace lithoscan;
+using namespace lithoscan::recon;
 
 namespace {
 std::vector<std::uint32_t> fanOf(const VertexFans& f, std::size_t v) { return {f[v].begin(), f[v].end()}; }

@@ -37,7 +37,7 @@ inline ScannedTool scannedTool(synth::ToolType type, double length, std::uint64_
     sample.spacing = kScanSpacing;
     sample.noise = 0.02;
     sample.seed = seed;
-    s.mesh = reconstruct(synth::sampleScan(s.truth.mesh, sample).cloud);
+    s.mesh = recon::reconstruct(synth::sampleScan(s.truth.mesh, sample).cloud);
     return s;
 }
 
