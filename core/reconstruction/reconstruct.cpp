@@ -12,6 +12,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_for.h>
 
 #include "base/stopwatch.h"
@@ -213,11 +214,18 @@ Samples findNeighbours(const PointCloud& cloud, const ReconstructionOptions& o, 
         report.outlierPoints += verdict[i] == kOutlier;
     }
     if (s.kept.size() != input.size()) {
-        // Rare (scanners' overlaps are merged before this): search again without them.
+        // The kept points' rows are filtered from step 1's (subsetNeighbors searches again only
+        // where a row lost members), while the index over them is built for the later
+        // searches: a search of every row again cost a second per million points, for the few
+        // duplicates or outliers that a random sample of a large tool has.
         s.points.resize(s.kept.size());
         for (std::size_t i = 0; i < s.kept.size(); ++i) s.points[i] = input[s.kept[i]];
-        s.index.emplace(std::span<const Eigen::Vector3f>(s.points));
-        s.knn = s.index->allNeighbors(o.k);
+        std::optional<KnnIndex> keptIndex;
+        NeighborTable keptRows;
+        tbb::parallel_invoke([&] { keptIndex.emplace(std::span<const Eigen::Vector3f>(s.points)); },
+                             [&] { keptRows = subsetNeighbors(*s.index, s.knn, s.kept, o.k, progress); });
+        s.index = std::move(keptIndex);
+        s.knn = std::move(keptRows);
     } else {
         s.points = std::move(input);
     }
