@@ -505,9 +505,8 @@ std::vector<std::vector<std::uint32_t>> cutByChords(const Local& local, const st
     return pieces;
 }
 
-// Whether every edge of `loop` still has a face on one side only (an earlier loop's closing
-// can have closed this one too, where it took out patch faces and closed the larger gap).
-bool stillOpen(const Local& local, const std::vector<std::uint32_t>& loop) {
+// The half-edges (a << 32 | b) of the faces that run between two vertices of `loop`, sorted.
+std::vector<std::uint64_t> halfEdgesAmong(const Local& local, const std::vector<std::uint32_t>& loop) {
     std::vector<std::uint8_t> onLoop(local.pts.size(), 0);
     for (std::uint32_t v : loop) onLoop[v] = 1;
     std::vector<std::uint64_t> half;
@@ -515,6 +514,13 @@ bool stillOpen(const Local& local, const std::vector<std::uint32_t>& loop) {
         for (int k = 0; k < 3; ++k)
             if (onLoop[t[k]] && onLoop[t[(k + 1) % 3]]) half.push_back((std::uint64_t{t[k]} << 32) | t[(k + 1) % 3]);
     std::sort(half.begin(), half.end());
+    return half;
+}
+
+// Whether every edge of `loop` still has a face on one side only (an earlier loop's closing
+// can have closed this one too, where it took out patch faces and closed the larger gap).
+bool stillOpen(const Local& local, const std::vector<std::uint32_t>& loop) {
+    const std::vector<std::uint64_t> half = halfEdgesAmong(local, loop);
     for (std::size_t i = 0; i < loop.size(); ++i) {
         const std::uint32_t a = loop[i], b = loop[(i + 1) % loop.size()];
         const bool ab = std::binary_search(half.begin(), half.end(), (std::uint64_t{a} << 32) | b);
@@ -664,13 +670,7 @@ std::pair<double, bool> planeLoop(const std::vector<Eigen::Vector2f>& q) {
 // The loop turned to run against the faces beside it (as closeLoops turns it), so that its
 // patch's faces run its way.
 std::vector<std::uint32_t> againstTheFaces(const Local& local, std::vector<std::uint32_t> loop) {
-    std::vector<std::uint8_t> onLoop(local.pts.size(), 0);
-    for (std::uint32_t v : loop) onLoop[v] = 1;
-    std::vector<std::uint64_t> half;
-    for (const Triangle& t : local.faces)
-        for (int k = 0; k < 3; ++k)
-            if (onLoop[t[k]] && onLoop[t[(k + 1) % 3]]) half.push_back((std::uint64_t{t[k]} << 32) | t[(k + 1) % 3]);
-    std::sort(half.begin(), half.end());
+    const std::vector<std::uint64_t> half = halfEdgesAmong(local, loop);
     std::size_t forward = 0, backward = 0;
     for (std::size_t i = 0; i < loop.size(); ++i) {
         const std::uint32_t a = loop[i], b = loop[(i + 1) % loop.size()];
