@@ -34,7 +34,7 @@ void addFillHolesCommand(CLI::App& root) {
     cmd->callback([opt] {
         const auto limit = limitThreads(opt->threads);
         IndexedMesh mesh = readMesh(opt->in);
-        const HoleFillingReport r = fillHoles(mesh, opt->flags.options());
+        const repair::HoleFillingReport r = repair::fillHoles(mesh, opt->flags.options());
         writeMesh(opt->out, mesh);
         const MeshStats s = computeMeshStats(mesh);
         if (opt->json) {

@@ -52,8 +52,8 @@ void addReconstructCommand(CLI::App& root) {
         const PointCloud cloud = readPointCloud(opt->in);
         recon::ReconstructionReport r;
         IndexedMesh mesh = recon::reconstruct(cloud, o, &r);
-        HoleFillingReport filled;
-        if (opt->fillHoles) filled = fillHoles(mesh, opt->fill.options());
+        repair::HoleFillingReport filled;
+        if (opt->fillHoles) filled = repair::fillHoles(mesh, opt->fill.options());
         writeMesh(opt->out, mesh);
         const MeshStats s = computeMeshStats(mesh);
         if (opt->json) {

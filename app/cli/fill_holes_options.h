@@ -10,12 +10,12 @@
 namespace lithoscan::cli {
 
 struct FillHolesFlags {
-    std::size_t maxHoleEdges = HoleFillingOptions{}.maxHoleEdges;
-    int smooth = HoleFillingOptions{}.smoothingIterations;
+    std::size_t maxHoleEdges = repair::HoleFillingOptions{}.maxHoleEdges;
+    int smooth = repair::HoleFillingOptions{}.smoothingIterations;
     bool fair = false;
 
-    HoleFillingOptions options() const {
-        HoleFillingOptions o;
+    repair::HoleFillingOptions options() const {
+        repair::HoleFillingOptions o;
         o.maxHoleEdges = maxHoleEdges;
         o.smoothingIterations = smooth;
         o.fair = fair;
@@ -35,7 +35,7 @@ inline void addFillHolesFlags(CLI::App& cmd, FillHolesFlags& f, bool prefixed) {
     cmd.add_flag("--fair", f.fair, "Fair the patches so that they meet their surroundings smoothly" + what);
 }
 
-inline nlohmann::json fillReportToJson(const HoleFillingReport& r) {
+inline nlohmann::json fillReportToJson(const repair::HoleFillingReport& r) {
     nlohmann::json open = nlohmann::json::array();
     for (const auto& h : r.leftOpen)
         open.push_back({{"edges", h.edges},

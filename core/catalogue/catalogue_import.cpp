@@ -165,7 +165,7 @@ ImportReport importFile(Catalogue& catalogue, const std::filesystem::path& file,
             cloud = mesh.vertices.clone();
             recon::ReconstructionReport rr;
             mesh = recon::reconstruct(*cloud, {}, &rr);
-            const HoleFillingReport hr = fillHoles(mesh);
+            const repair::HoleFillingReport hr = repair::fillHoles(mesh);
             report.reconstructed = true;
             provenance.stages.push_back({"reconstruction", "{}", "{\"triangles\": " + std::to_string(rr.triangles) + "}", ""});
             provenance.stages.push_back({"hole_filling", "{}",

@@ -82,7 +82,7 @@ void runStages(const PointCloud& board, const Group& g, const PipelineOptions& o
         if (o.fillHoles) {
             stage = "hole filling";
             t.restart();
-            const HoleFillingReport hr = fillHoles(mesh, o.holes, progress.sub(0.8, 1.0));
+            const repair::HoleFillingReport hr = repair::fillHoles(mesh, o.holes, progress.sub(0.8, 1.0));
             r.holesFound = hr.holesFound;
             r.holesFilled = hr.holesFilled;
             r.seconds.fillHoles = t.seconds();

@@ -39,7 +39,7 @@ struct PipelineOptions {
     MergeOptions merge;
     recon::ReconstructionOptions reconstruction;
     bool fillHoles = true;
-    HoleFillingOptions holes;
+    repair::HoleFillingOptions holes;
     std::size_t inFlight = 0;  // artifacts held at once; 0: twice the worker threads
 
     // Each artifact's progress through its stages (fraction 0..1 of that artifact and the stage's

@@ -5,7 +5,7 @@
 
 #include <Eigen/Geometry>
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 CoupleCurve::CoupleCurve(const Eigen::Vector3f& a, const Eigen::Vector3f& na, const Eigen::Vector3f& b,
                          const Eigen::Vector3f& nb, const Eigen::Vector3f& mean, const CoupleCurveOptions& o)
@@ -63,4 +63,4 @@ void smoothLoopNormals(std::span<const Eigen::Vector3f> normals, const Eigen::Ve
     }
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

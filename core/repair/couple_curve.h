@@ -20,7 +20,7 @@
 
 #include <Eigen/Core>
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 // The cubic Hermite curve from p (tangent tp) to q (tangent tq) at s in [0, 1]: the couple
 // curves below and the crease carried across a hole (hole_crease.cpp).
@@ -65,4 +65,4 @@ private:
 void smoothLoopNormals(std::span<const Eigen::Vector3f> normals, const Eigen::Vector3f& mean,
                        std::span<Eigen::Vector3f> out);
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

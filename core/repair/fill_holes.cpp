@@ -14,7 +14,7 @@
 #include "repair/hole_detection.h"
 #include "repair/vertex_coupling.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 namespace {
 
 // Loops that lie inside another loop or have one inside them: the border of a hole and that
@@ -238,4 +238,4 @@ HoleFillingReport fillHoles(IndexedMesh& mesh, const HoleFillingOptions& options
     return report;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

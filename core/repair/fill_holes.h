@@ -20,7 +20,7 @@
 #include "mesh/indexed_mesh.h"
 #include "repair/hole_patch.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 struct HoleFillingOptions {
     // Holes with more border edges than this are left open (0: no limit). A scan's unscanned
@@ -72,4 +72,4 @@ struct HoleFillingReport {
 // progress' stop token asks for it (the mesh is then unchanged).
 HoleFillingReport fillHoles(IndexedMesh& mesh, const HoleFillingOptions& options = {}, const Progress& progress = {});
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

@@ -7,7 +7,7 @@
 
 #include "geometry/knn_index.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 namespace {
 
 // The largest distance from a vertex of `from` to its nearest vertex of `to` (early out above `limit`).
@@ -36,4 +36,4 @@ bool runSideBySide(std::span<const Eigen::Vector3f> a, std::span<const Eigen::Ve
     return diameterA >= across && diameterB >= across;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 struct BandOptions {
     // Two loops are the borders of one band when every vertex of each lies within this many
@@ -31,4 +31,4 @@ struct BandOptions {
 bool runSideBySide(std::span<const Eigen::Vector3f> a, std::span<const Eigen::Vector3f> b, float la, float lb, double diameterA,
                    double diameterB, const BandOptions& options = {});
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

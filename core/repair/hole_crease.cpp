@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 CreaseSplit findCrease(std::span<const Eigen::Vector3f> loop, std::span<const Eigen::Vector3f> normals, float l,
                        const CreaseOptions& o) {
@@ -113,4 +113,4 @@ CreaseSplit findCrease(std::span<const Eigen::Vector3f> loop, std::span<const Ei
     return out;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

@@ -17,7 +17,7 @@
 
 #include <Eigen/Core>
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 struct CreaseOptions {
     float minDegrees = 60.f;        // the two arcs' mean normals at least this far apart
@@ -38,4 +38,4 @@ struct CreaseSplit {
 CreaseSplit findCrease(std::span<const Eigen::Vector3f> loop, std::span<const Eigen::Vector3f> normals, float l,
                        const CreaseOptions& options = {});
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

@@ -6,7 +6,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-namespace lithoscan {
+namespace lithoscan::repair {
 namespace {
 
 // The face of `around` that runs a -> b, or -1.
@@ -274,4 +274,4 @@ std::vector<Hole> findHoles(const IndexedMesh& mesh, const VertexFaces& around) 
     return holes;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

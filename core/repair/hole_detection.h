@@ -14,7 +14,7 @@
 
 #include "mesh/indexed_mesh.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 // Faces around each vertex, in CSR form. Dense (vertexFaces): the faces of vertex v are
 // face[start[v] .. start[v+1]). Sparse (borderVertexFaces): only the vertices in `vertex`
@@ -75,4 +75,4 @@ std::vector<Hole> findHoles(const IndexedMesh& mesh, const VertexFaces& around);
 // larger of two farthest-point sweeps above that).
 void measureLoop(std::span<const Eigen::Vector3f> loop, Hole& figures);
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

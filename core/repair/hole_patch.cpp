@@ -16,7 +16,7 @@
 #include "repair/patch_obstacles.h"
 #include "repair/smoothing.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 namespace {
 
 constexpr std::uint32_t kNone = UINT32_MAX;
@@ -935,4 +935,4 @@ HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hol
     return out;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

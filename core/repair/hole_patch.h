@@ -30,7 +30,7 @@
 #include "repair/hole_detection.h"
 #include "repair/vertex_coupling.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 struct HolePatchOptions {
     CouplingOptions coupling;
@@ -76,4 +76,4 @@ struct HolePatch {
 HolePatch fillHole(const IndexedMesh& mesh, const VertexFaces& around, const Hole& hole,
                    const HolePatchOptions& options = {});
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

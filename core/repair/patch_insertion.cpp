@@ -9,7 +9,7 @@
 #include "mesh/half_edge_table.h"
 #include "mesh/loop_triangulation.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 namespace {
 
 constexpr std::uint32_t kNoFace = UINT32_MAX;
@@ -303,4 +303,4 @@ PatchInsertionReport insertIntoPatch(std::span<const Eigen::Vector3f> points, st
     return report;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

@@ -29,7 +29,7 @@
 
 #include "mesh/indexed_mesh.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 struct PatchInsertionOptions {
     double minShape = 1e-3;  // as LoopTriangulationOptions::minShape: no thinner face is made
@@ -71,4 +71,4 @@ PatchInsertionReport insertIntoPatch(std::span<const Eigen::Vector3f> points, st
                                      std::vector<Triangle>& faces, std::size_t regionStart,
                                      std::span<const std::uint32_t> insert, const PatchInsertionOptions& options = {});
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

@@ -7,7 +7,7 @@
 
 #include "repair/self_intersection.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 namespace {
 
 bool hasVertex(const Triangle& t, std::uint32_t v) { return t[0] == v || t[1] == v || t[2] == v; }
@@ -180,4 +180,4 @@ bool PatchObstacles::cuts(const Triangle& t, bool sectorsChecked) const {
     return false;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

@@ -19,7 +19,7 @@
 
 #include "mesh/indexed_mesh.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 class PatchObstacles {
 public:
@@ -64,4 +64,4 @@ private:
     std::vector<std::uint32_t> slotCell_;
 };
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

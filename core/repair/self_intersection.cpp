@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-namespace lithoscan {
+namespace lithoscan::repair {
 namespace {
 
 using V = Eigen::Vector3d;
@@ -172,4 +172,4 @@ SelfIntersections findSelfIntersections(const IndexedMesh& mesh, std::span<const
     return out;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

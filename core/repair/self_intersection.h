@@ -16,7 +16,7 @@
 
 #include "mesh/indexed_mesh.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 struct SelfIntersections {
     std::size_t pairs = 0;  // intersecting pairs of faces
@@ -32,4 +32,4 @@ bool facesIntersect(const std::array<std::uint32_t, 3>& a, const std::array<Eige
 
 SelfIntersections findSelfIntersections(const IndexedMesh& mesh, std::span<const std::uint32_t> faces = {});
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

@@ -6,7 +6,7 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
-namespace lithoscan {
+namespace lithoscan::repair {
 namespace {
 
 Eigen::Vector3f normalOf(const std::vector<Eigen::Vector3f>& p, const Triangle& t) {
@@ -184,4 +184,4 @@ Adjacency adjacency(std::size_t n, std::span<const Triangle> faces) {
     return adj;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

@@ -16,7 +16,7 @@
 
 #include "mesh/indexed_mesh.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 // Vertices joined to each vertex by an edge of `faces`, sorted, no repeats, in CSR form:
 // the neighbours of v are neighbour[start[v] .. start[v+1]).
@@ -53,4 +53,4 @@ bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Trian
 bool fairBiLaplacian(std::vector<Eigen::Vector3f>& points, std::span<const Triangle> faces, const Adjacency& adjacency,
                      std::span<const std::uint8_t> free, double screen = 0.0);
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

@@ -5,7 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 
-namespace lithoscan {
+namespace lithoscan::repair {
 namespace {
 
 // Even-odd point-in-polygon in the plane, with the polygon's edges bucketed in rows so that a
@@ -232,4 +232,4 @@ CouplingResult couplePoints(std::span<const Eigen::Vector3f> loop, const Couplin
     return r;
 }
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

@@ -23,7 +23,7 @@
 
 #include "repair/couple_curve.h"
 
-namespace lithoscan {
+namespace lithoscan::repair {
 
 // Least-squares plane of a point set (principal axes): n is the axis of least spread,
 // u x v = n.
@@ -62,4 +62,4 @@ struct CouplingResult {
 CouplingResult couplePoints(std::span<const Eigen::Vector3f> loop, const CouplingOptions& options = {},
                             std::span<const Eigen::Vector3f> normals = {});
 
-}  // namespace lithoscan
+}  // namespace lithoscan::repair

@@ -48,6 +48,7 @@
 #endif
 
 using namespace lithoscan;
+using namespace lithoscan::repair;
 using namespace lithoscan::bench;
 
 namespace {

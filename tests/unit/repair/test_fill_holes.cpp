@@ -22,6 +22,7 @@
 #include "unit/synthetic/mesh_checks.h"
 
 using namespace lithoscan;
+using namespace lithoscan::repair;
 using namespace lithoscan::test;
 
 namespace {

@@ -13,6 +13,7 @@
 #include "mesh/loop_triangulation.h"
 
 using namespace lithoscan;
+using namespace lithoscan::repair;
 
 namespace {
 

@@ -15,6 +15,7 @@
 #include "synthetic/stone_tool.h"
 
 using namespace lithoscan;
+using namespace lithoscan::repair;
 
 namespace {
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 using namespace lithoscan;
+using namespace lithoscan::repair;
 
 namespace {
 IndexedMesh mesh(std::vector<Eigen::Vector3f> p, std::vector<Triangle> t) {

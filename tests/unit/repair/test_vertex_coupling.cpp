@@ -15,6 +15,7 @@
 #include "repair/self_intersection.h"
 
 using namespace lithoscan;
+using namespace lithoscan::repair;
 
 namespace {
 
